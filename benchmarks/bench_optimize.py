@@ -5,7 +5,13 @@ iteration), 100 iterations = 45,200 ten-second three-point landings. Prints the
 total wall time, landings per second, and the optimized design's RMS improvements
 over passive beside the paper's Table 7 (BA2 column).
 
-    python benchmarks/bench_optimize.py [--iterations 100] [--seed 0]
+Early stopping (a candidate's simulation ends once its ITAE already exceeds what it
+would need to matter to the colony) is on, as in ``activegear optimize``; the same
+seed without it (``--no-early-stopping``) gives the identical result, more slowly.
+Both the wall time and the fraction of the 45,200 x 10 s actually simulated are
+printed.
+
+    python benchmarks/bench_optimize.py [--iterations 100] [--seed 0] [--no-early-stopping]
 """
 
 from __future__ import annotations
@@ -28,17 +34,22 @@ def main() -> None:
     ap.add_argument("--iterations", type=int, default=100)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--objective", default="type2")
+    ap.add_argument("--no-early-stopping", action="store_true")
     args = ap.parse_args()
     aircraft, scenario = load_aircraft("a320"), load_scenario("three-point")
     simulate(aircraft, scenario, [load_design("passive"), load_design("ba2")], record=False)  # compile
 
     t0 = time.perf_counter()
     run = optimize_design(aircraft, [scenario], objective=args.objective, settings=BeesSettings(),
-                          stop=termination(iterations=args.iterations), seed=args.seed)
+                          stop=termination(iterations=args.iterations), seed=args.seed,
+                          early_stopping=not args.no_early_stopping)
     wall = time.perf_counter() - t0
     n = run.problem.n_simulations
     print(f"{run.result.nit} iterations, {run.result.nfev} evaluations, {n} ten-second landings in {wall:.1f} s "
           f"({n / wall:.0f} landings/s, {wall / n * 1e3:.2f} ms per landing)")
+    simulated = run.problem.simulated_time / (n * scenario.duration)
+    print(f"early stopping {'off' if args.no_early_stopping else 'on'}: {100 * simulated:.1f} % of the "
+          f"{n} x {scenario.duration:g} s simulated")
     print(f"best {args.objective}: {run.result.fun:.6g}; " + ", ".join(f"{k} {v:.6g}" for k, v in run.baseline_costs.items()))
     beats = run.result.fun < run.baseline_costs["passive"] and run.result.fun < run.baseline_costs["zn"]
     print(f"{'PASS' if beats else 'FAIL'}: the optimized design beats passive and zn on {args.objective}")

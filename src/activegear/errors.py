@@ -39,6 +39,7 @@ STATUS_NONFINITE = 1
 STATUS_BOUND = 2
 STATUS_LOOP = 3
 STATUS_STIFF = 4
+STATUS_STOPPED = 5
 
 STATUS_MESSAGES = {
     STATUS_OK: "ok",
@@ -48,4 +49,5 @@ STATUS_MESSAGES = {
     STATUS_LOOP: "diverged: the actuator's algebraic loop (derivative term) did not converge",
     STATUS_STIFF: "too stiff: the design needs a time step below the simulator's minimum "
     "(raise max_substeps or lower the gains)",
+    STATUS_STOPPED: "stopped early: its partial cost already exceeded the bound it was given",
 }

@@ -47,8 +47,44 @@ def test_kernel_matches_its_python_function(a320, three_point):
     outs = []
     for fn in (K._run_one, K._run_one.py_func):
         ss, pk, it = np.zeros(K.N_CH), np.zeros(K.N_CH), np.zeros(K.N_CH)
-        st, last = fn(P[1], y0[1], nsub[1], 50, 1e-3, 0, ss, pk, it, np.zeros((K.N_CH, 1)))
+        st, last = fn(P[1], y0[1], nsub[1], 50, 1e-3, 0, np.zeros((3, K.N_CH)), np.inf, ss, pk, it, np.zeros((K.N_CH, 1)))
         outs.append((ss, it, st))
     np.testing.assert_allclose(outs[0][0], outs[1][0], rtol=1e-12, atol=1e-300)
     np.testing.assert_allclose(outs[0][1], outs[1][1], rtol=1e-12, atol=1e-300)
     assert outs[0][2] == outs[1][2] == 0
+
+
+def test_cost_bound_stops_only_the_designs_above_it(a320, three_point):
+    from activegear.errors import STATUS_STOPPED
+    from activegear.signals import layout
+    from activegear.signals.measures import TYPE2_ROWS
+
+    designs = [load_design(n) for n in ("passive", "zn", "ba1", "ba2")]
+    full = simulate(a320, three_point, designs, record=False)
+    w = np.zeros((3, layout.N_CH))
+    w[0, list(TYPE2_ROWS)] = 1.0
+    bound = np.full(4, full.type2[2] * 1.01)  # ba1 has the lowest type 2 of the four
+    cut = simulate(a320, three_point, designs, record=False, cost_weights=w, cost_bound=bound)
+    assert cut.status.tolist() == [STATUS_STOPPED, STATUS_STOPPED, 0, STATUS_STOPPED]
+    assert not cut.diverged.any() and cut.stopped.sum() == 3
+    assert cut.type2[2] == full.type2[2] and np.array_equal(cut.raw_itae[2], full.raw_itae[2])
+    stopped = cut.stopped
+    assert (cut.t_end[stopped] < three_point.duration).all()
+    partial = cut.raw_itae[stopped][:, list(TYPE2_ROWS)].sum(axis=1)
+    assert (partial > bound[stopped]).all() and (partial <= full.type2[stopped]).all()
+
+
+def test_cost_bound_arguments_are_checked(a320, three_point):
+    from activegear.signals import layout
+
+    d = [load_design("passive")]
+    with pytest.raises(ValueError, match="needs cost_weights"):
+        simulate(a320, three_point, d, record=False, cost_bound=np.ones(1))
+    w = np.zeros((3, layout.N_CH))
+    w[0, 0] = -1.0
+    with pytest.raises(ValueError, match="non-negative"):
+        simulate(a320, three_point, d, record=False, cost_weights=w, cost_bound=np.ones(1))
+    w[0, 0] = 0.0
+    w[2, layout.C_FLOW] = 1.0
+    with pytest.raises(ValueError, match="flow rows"):
+        simulate(a320, three_point, d, record=False, cost_weights=w, cost_bound=np.ones(1))

@@ -117,3 +117,34 @@ def test_zn_tuning_finds_the_stability_boundary(a320):
     resp = simulate(a320, load_scenario("three-point"), [load_design("passive"), tuned], record=False)
     assert resp.success.all()
     assert resp.rms("suspension_travel")[1] < resp.rms("suspension_travel")[0]
+
+
+@pytest.mark.parametrize("objective, scenarios", [
+    ("type2", 1),
+    ("type1", 1),
+    ("2*rms.bounce_displacement + peak.suspension_travel + itae.pitch_momentum", 1),
+    ("type2", 2),
+])
+def test_early_stopping_gives_the_identical_run(a320, short, objective, scenarios):
+    scs = [short, dataclasses.replace(short, name="heavy", mass_factor=1.2, sink_speed=3.6)][:scenarios]
+    full, cut = (optimize_design(a320, scs, objective=objective, settings=SMALL, seed=5,
+                                 stop=MaxIterations(6), early_stopping=early) for early in (False, True))
+    a, b = full.result, cut.result
+    assert np.array_equal(a.x, b.x) and a.fun == b.fun and a.nfev == b.nfev
+    da, db = a.history.to_dict(), b.history.to_dict()
+    da.pop("elapsed"), db.pop("elapsed")
+    assert da == db
+    simulated = cut.problem.simulated_time / (cut.problem.n_simulations * short.duration)
+    assert full.problem.simulated_time == pytest.approx(full.problem.n_simulations * short.duration)
+    assert simulated < 0.9  # candidates were stopped early
+
+
+def test_stopped_costs_lie_above_their_bound(a320, short):
+    problem = TouchdownProblem(a320, short, objective="type2")
+    X = problem.space.sample(24, np.random.default_rng(3))
+    exact = problem.evaluate(X)
+    bound = np.full(24, np.median(exact))
+    got = problem.evaluate(X, bound=bound)
+    above = exact > bound
+    np.testing.assert_array_equal(got[~above], exact[~above])  # not stopped: the exact cost
+    assert (got[above] > bound[above]).all() and (got[above] <= exact[above]).all()

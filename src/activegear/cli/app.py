@@ -142,8 +142,10 @@ def _write_simulation(resp, out_dir: Path) -> None:
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @click.option("--algorithm", type=click.Choice(["bees", "de", "cmaes"]), default="bees", show_default=True,
               help="bees, or a baseline for comparison at the same --evaluations budget.")
+@click.option("--no-early-stopping", is_flag=True,
+              help="Simulate every candidate to the end, even one that can no longer matter (same result, slower).")
 def optimize(objective, scenarios, aircraft, iterations, evaluations, time_limit, stagnation, seed, colony,
-             shrink, stlim, out_dir, checkpoint, resume, quiet, algorithm):
+             shrink, stlim, out_dir, checkpoint, resume, quiet, algorithm, no_early_stopping):
     """Optimize PID gains, pressures and struts of nose and main gears with the Bees Algorithm."""
     from activegear.cli._inputs import load_aircraft, load_scenario
     from activegear.cli._progress import iteration_progress
@@ -186,7 +188,8 @@ def optimize(objective, scenarios, aircraft, iterations, evaluations, time_limit
         with iteration_progress(total, enabled=not quiet) as progress:
             run = optimize_design(ac, scs, objective=objective, settings=settings, stop=stop, seed=seed,
                                   checkpoint=checkpoint, resume=resume, progress=progress, algorithm=algorithm,
-                                  max_evaluations=evaluations or settings.evaluations_per_iteration * (iterations or 100))
+                                  max_evaluations=evaluations or settings.evaluations_per_iteration * (iterations or 100),
+                                  early_stopping=not no_early_stopping)
     except KeyboardInterrupt:
         if checkpoint is not None:
             error(f"interrupted; continue with the same command and --resume (checkpoint {checkpoint})")
@@ -197,6 +200,9 @@ def optimize(objective, scenarios, aircraft, iterations, evaluations, time_limit
 
     r = run.result
     err.print(f"{escape(r.message)}: best cost {r.fun:.6g} after {r.nit} iterations, {r.nfev} simulations, {r.elapsed:.1f} s")
+    full = run.problem.n_simulations * sum(s.duration for s in scs) / len(scs)
+    if full > 0 and run.problem.simulated_time < full:
+        err.print(f"early stopping: {run.problem.simulated_time / full:.0%} of the landing time was simulated")
     for name, cost in run.baseline_costs.items():
         err.print(escape(f"  {name:8s} cost {cost:.6g}"))
     if out_dir is not None:

@@ -234,7 +234,16 @@ class Algorithm(abc.ABC):
         """Perform one iteration: ask, evaluate the batch with the problem in one call, tell."""
         self._require_setup()
         assert self.problem is not None
-        self.tell(self.problem.evaluate(self.ask()))
+        X = self.ask()
+        self.tell(self.problem.evaluate(X, bound=self.bounds()))
+
+    def bounds(self) -> NDArray[np.float64] | None:
+        """For the pending batch, the cost above which each candidate cannot change the run, or None.
+
+        Passed to :meth:`Problem.evaluate` so that a problem with early stopping can
+        skip the rest of such a candidate's evaluation; the run is the same either way.
+        """
+        return None
 
     # --- state ------------------------------------------------------------------
 
@@ -634,6 +643,27 @@ class BeesAlgorithm(Algorithm):
             self._P_scouts_f[...] = F[R:]
         order = self._P_f.argsort(kind="stable")[:m]
         P.take(order, axis=0, out=S)
+
+    def bounds(self) -> NDArray[np.float64] | None:
+        """A recruit only counts if it beats its site, a scout only if it beats the worst site.
+
+        Exact: a recruit above its site's cost never moves the site, and a scout above
+        the worst site's cost is beaten by all ``m`` sites (each site after its local
+        search is at least as good as before). None in the first iteration; while a
+        site is abandoned, its recruits and the scouts compete among themselves and get
+        no bound (``inf``).
+        """
+        if self._pending is None or not self._started:
+            return None
+        bound = np.empty(self._epi)
+        R = self._n_recruits
+        owner = self._owner[:R]
+        bound[:R] = self._S_f[owner]
+        bound[R:] = self._S_f[-1]  # sorted ascending: the worst site
+        if self._abandoned is not None:
+            bound[:R][np.isin(owner, self._abandoned)] = np.inf
+            bound[R:] = np.inf
+        return bound
 
     def _summary(self) -> tuple[float, float, float]:
         f = self._S_f.tolist()  # sorted ascending

@@ -11,6 +11,14 @@ diverged simulation) costs ``+inf``: it never beats a candidate with a finite co
 
 Subclass :class:`Problem` and override :meth:`Problem._evaluate`, or wrap a batch
 callable with :class:`FunctionProblem`.
+
+Early stopping: an algorithm may pass a ``bound`` per candidate, the cost above
+which the candidate's exact cost no longer matters to it (the Bees Algorithm: a
+recruit must beat its site, a scout the worst site). A problem whose cost is built
+up gradually, such as an ITAE integrated over a simulation, sets
+``supports_bound = True`` and may then stop a candidate as soon as its partial cost
+exceeds the bound, returning any value above the bound. Every decision of the
+algorithm, and so its result and history, stays the same.
 """
 
 from __future__ import annotations
@@ -51,6 +59,9 @@ class Problem:
     checks the shapes and turns every non-finite cost into ``+inf``.
     """
 
+    #: True if :meth:`_evaluate` takes ``bound`` (see the module docstring).
+    supports_bound: bool = False
+
     def __init__(self, n_var: int, xl: ArrayLike, xu: ArrayLike, *, name: str | None = None):
         try:
             n_var = operator.index(n_var)
@@ -89,13 +100,17 @@ class Problem:
         array.setflags(write=False)
         return array
 
-    def evaluate(self, X: ArrayLike) -> NDArray[np.float64]:
+    def evaluate(self, X: ArrayLike, bound: ArrayLike | None = None) -> NDArray[np.float64]:
         """Costs of a batch of candidates, in one call of the objective.
 
         Parameters
         ----------
         X : array_like, shape (n, n_var)
             The candidates, one per row, in the variables' own units.
+        bound : array_like, shape (n,), optional
+            Per candidate, the cost above which its exact value is not needed. A
+            problem with ``supports_bound`` may then return any value above the
+            bound for such a candidate; others ignore it.
 
         Returns
         -------
@@ -114,7 +129,13 @@ class Problem:
                 f"{self.name}: X must have shape (n, {self.n_var}) (one candidate per row), "
                 f"got shape {X.shape}"
             )
-        F = np.asarray(self._evaluate(X), dtype=float)
+        if bound is not None and self.supports_bound:
+            bound = np.asarray(bound, dtype=float)
+            if bound.shape != (X.shape[0],) or np.isnan(bound).any():
+                raise ValueError(f"{self.name}: bound must have shape ({X.shape[0]},) without NaN, got {bound!r}")
+            F = np.asarray(self._evaluate(X, bound=bound), dtype=float)
+        else:
+            F = np.asarray(self._evaluate(X), dtype=float)
         if F.shape != (X.shape[0],):
             if F.size == X.shape[0]:
                 F = F.reshape(X.shape[0])

@@ -52,8 +52,10 @@ from activegear.signals.layout import (  # noqa: E402
 BOUND_DISP = 10.0   # m
 BOUND_ANGLE = 1.0   # rad
 NEWTON_MAXIT = 40
+#: Samples between two checks of the partial cost against a row's bound.
+CHECK_EVERY = 50
 
-from activegear.errors import STATUS_BOUND, STATUS_LOOP, STATUS_NONFINITE, STATUS_OK  # noqa: E402
+from activegear.errors import STATUS_BOUND, STATUS_LOOP, STATUS_NONFINITE, STATUS_OK, STATUS_STOPPED  # noqa: E402
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -264,6 +266,17 @@ def _accumulate(aux, n_ch, t, w, sumsq, peak, itae):
 
 
 @njit(cache=True, error_model="numpy")
+def _partial_cost(w, n_ch, n_samples, sumsq, peak, itae):
+    """Weighted sum of the measures accumulated so far (a lower bound of the final one for w >= 0)."""
+    total = 0.0
+    for c in range(n_ch):
+        total += w[0, c] * itae[c] + w[1, c] * peak[c]
+        if w[2, c] != 0.0:
+            total += w[2, c] * math.sqrt(sumsq[c] / (n_samples + 1))
+    return total
+
+
+@njit(cache=True, error_model="numpy")
 def _check(y):
     for k in range(12):
         if not math.isfinite(y[k]):
@@ -276,8 +289,12 @@ def _check(y):
 
 
 @njit(cache=True, error_model="numpy")
-def _run_one(p, y0, nsub, n_samples, dt_sample, record_every, sumsq, peak, itae, rec):
-    """Integrate one touchdown; returns (status, index of the last good sample)."""
+def _run_one(p, y0, nsub, n_samples, dt_sample, record_every, cost_w, bound, sumsq, peak, itae, rec):
+    """Integrate one touchdown; returns (status, index of the last good sample).
+
+    Every ``CHECK_EVERY`` samples, a row with a finite ``bound`` stops (``STATUS_STOPPED``)
+    once ``_partial_cost(cost_w, ...)`` exceeds it.
+    """
     y = y0.copy()
     yt = np.empty(12)
     k1 = np.empty(12)
@@ -308,6 +325,9 @@ def _run_one(p, y0, nsub, n_samples, dt_sample, record_every, sumsq, peak, itae,
                 rec[c, j] = aux[c]
         if s == n_samples:
             break
+        if s % CHECK_EVERY == 0 and bound < math.inf and s > 0:
+            if _partial_cost(cost_w, n_ch, n_samples, sumsq, peak, itae) > bound:
+                return STATUS_STOPPED, s
         for sub in range(nsub):
             if sub > 0:
                 if not _rhs(y, p, lw, latch, k1, noaux):
@@ -336,8 +356,12 @@ def _run_one(p, y0, nsub, n_samples, dt_sample, record_every, sumsq, peak, itae,
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def simulate_batch(params, y0, nsub, n_samples, dt_sample, record_every, sumsq, peak, itae, status, last, rec):
+def simulate_batch(params, y0, nsub, n_samples, dt_sample, record_every, cost_w, bound,
+                   sumsq, peak, itae, status, last, rec):
     """Integrate every row of ``params``/``y0`` (rows with ``nsub <= 0`` are skipped).
+
+    ``cost_w`` (n_batch, 3, N_CH) weighs the ITAE, peak and RMS of every channel and
+    ``bound`` (n_batch,) is the cost above which a row may stop early (``inf``: never).
 
     Outputs (preallocated): ``sumsq``, ``peak``, ``itae`` (n_batch, N_CH) over the
     sample grid ``t_s = s*dt_sample, s = 0..n_samples``; ``status`` and ``last``
@@ -347,7 +371,7 @@ def simulate_batch(params, y0, nsub, n_samples, dt_sample, record_every, sumsq, 
     for i in prange(n):
         if nsub[i] <= 0:
             continue
-        st, s = _run_one(params[i], y0[i], nsub[i], n_samples, dt_sample, record_every,
+        st, s = _run_one(params[i], y0[i], nsub[i], n_samples, dt_sample, record_every, cost_w[i], bound[i],
                          sumsq[i], peak[i], itae[i], rec[i])
         status[i] = st
         last[i] = s

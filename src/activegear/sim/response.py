@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from activegear.config.schema import Aircraft, Scenario
-from activegear.errors import STATUS_MESSAGES, STATUS_OK
+from activegear.errors import STATUS_MESSAGES, STATUS_OK, STATUS_STOPPED
 from activegear.signals.channels import CHANNELS, MEASURES, channel_index
 from activegear.signals.measures import TYPE1_ROWS, TYPE2_ROWS, psd as _psd
 
@@ -63,7 +63,13 @@ class TouchdownResponse:
 
     @property
     def diverged(self) -> np.ndarray:
-        return ~self.success
+        """True for each design that diverged (not for one stopped early by its cost bound)."""
+        return ~self.success & ~self.stopped
+
+    @property
+    def stopped(self) -> np.ndarray:
+        """True for each design stopped early by ``cost_bound`` (its measures are partial)."""
+        return self.status == STATUS_STOPPED
 
     @property
     def message(self) -> list[str]:

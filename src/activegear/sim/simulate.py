@@ -65,6 +65,23 @@ def _balanced_order(nsub: np.ndarray, active: np.ndarray):
     return np.concatenate([ranked[t::threads] for t in range(threads)])
 
 
+def _cost_arrays(n: int, weights, bound):
+    """Kernel arrays for early stopping: weights (n, 3, N_CH) and bounds (n,)."""
+    if bound is None:
+        return np.zeros((n, 3, K.N_CH)), np.full(n, np.inf)
+    if weights is None:
+        raise ValueError("cost_bound needs cost_weights")
+    w = np.broadcast_to(np.asarray(weights, dtype=float), (n, 3, K.N_CH))
+    b = np.broadcast_to(np.asarray(bound, dtype=float), (n,))
+    if not (np.isfinite(w).all() and (w >= 0).all()):
+        raise ValueError("cost_weights must be finite and non-negative (the partial cost must only grow)")
+    if w[:, :, K.C_FLOW:K.C_FLOW + 3].any():
+        raise ValueError("cost_weights: the flow rows are derived after the run; weigh the valve rows instead")
+    if np.isnan(b).any():
+        raise ValueError("cost_bound must not be NaN")
+    return np.ascontiguousarray(w), np.ascontiguousarray(b)
+
+
 def simulate(
     aircraft: Aircraft,
     scenario: Scenario,
@@ -76,6 +93,8 @@ def simulate(
     max_substeps: int = 64,
     throw: bool = False,
     names: Sequence[str] | None = None,
+    cost_weights: np.ndarray | None = None,
+    cost_bound: np.ndarray | None = None,
 ) -> TouchdownResponse:
     """Simulate the touchdown of one aircraft in one scenario for a batch of designs.
 
@@ -97,6 +116,16 @@ def simulate(
         A design needing more RK4 steps per sample interval is reported as too stiff.
     throw : bool, optional
         Raise :class:`SimulationError` if any design diverged.
+    names : sequence of str, optional
+        One name per design (by default the designs' own names).
+    cost_weights : ndarray, shape (n, 3, N_CH) or (3, N_CH), optional
+        Non-negative weights of the ITAE, peak and RMS of every raw channel (rows of
+        :mod:`activegear.signals.layout`, the flow rows excepted): a design's cost is
+        ``sum(w[0]*itae + w[1]*peak + w[2]*rms)``. Only used with ``cost_bound``.
+    cost_bound : ndarray, shape (n,), optional
+        Early stopping: a design whose partial cost (which can only grow) exceeds its
+        bound stops there with status ``STATUS_STOPPED``; its measures are partial.
+        ``inf`` never stops. Optimizers use it to skip candidates that cannot win.
 
     Returns
     -------
@@ -128,13 +157,15 @@ def simulate(
     status = np.full(n, STATUS_STIFF, dtype=np.int64)
     last = np.zeros(n, dtype=np.int64)
     rec = np.zeros((n, K.N_CH, n_rec))
+    cost_w, bound = _cost_arrays(n, cost_weights, cost_bound)
     order = _balanced_order(nsub, params[:, K.P_ACTIVE] > 0)
     if order is None:
-        K.simulate_batch(params, y0, nsub, n_samples, dt, record_every, sumsq, peak, itae, status, last, rec)
+        K.simulate_batch(params, y0, nsub, n_samples, dt, record_every, cost_w, bound, sumsq, peak, itae, status, last, rec)
     else:
         # the kernel splits rows into one contiguous chunk per thread: deal rows out by cost
         out = [a[order] for a in (sumsq, peak, itae, status, last, rec)]
-        K.simulate_batch(params[order], y0[order], nsub[order], n_samples, dt, record_every, *out)
+        K.simulate_batch(params[order], y0[order], nsub[order], n_samples, dt, record_every,
+                         cost_w[order], bound[order], *out)
         for a, b in zip((sumsq, peak, itae, status, last, rec), out):
             a[order] = b
     # flow is qc * valve displacement: its measures follow from those of the valve

@@ -17,7 +17,9 @@ from activegear.config import load_design
 from activegear.config.schema import Aircraft, Design, Scenario
 from activegear.errors import ConfigError
 from activegear.optimize import Problem
-from activegear.signals.channels import CHANNELS
+from activegear.signals import layout
+from activegear.signals.channels import CHANNELS, channel_index
+from activegear.signals.measures import TYPE1_ROWS, TYPE2_ROWS
 from activegear.sim import DesignArrays, simulate
 from activegear.tuning.space import DesignSpace
 
@@ -72,15 +74,22 @@ class TouchdownProblem(Problem):
     sample_rate : float, optional
         Measure grid [Hz].
 
+    early_stopping : bool, optional
+        Stop a candidate's simulation once its partial cost exceeds the bound the
+        algorithm gives (see :mod:`activegear.optimize.problem`); exact, on by default.
+
     Notes
     -----
     A design that diverges or is too stiff for the simulator costs ``+inf`` and
     can never be the best.
     """
 
+    supports_bound = True
+
     def __init__(self, aircraft: Aircraft, scenarios: Scenario | Sequence[Scenario], *,
                  objective: str | dict = "type2", space: DesignSpace | None = None,
-                 aggregate: str = "max", sample_rate: float = 1000.0, max_substeps: int = 64):
+                 aggregate: str = "max", sample_rate: float = 1000.0, max_substeps: int = 64,
+                 early_stopping: bool = True):
         self.space = space or DesignSpace()
         super().__init__(self.space.n_var, self.space.xl, self.space.xu, name="touchdown")
         self.aircraft = aircraft
@@ -95,8 +104,32 @@ class TouchdownProblem(Problem):
         self.sample_rate = sample_rate
         self.max_substeps = max_substeps
         self.n_simulations = 0
+        #: Touchdown time actually simulated [s] (less than n_simulations x duration with early stopping).
+        self.simulated_time = 0.0
         relative = len(self.scenarios) > 1 or any(k not in OBJECTIVES for k in self.terms)
         self._norm = [self._passive_norm(sc) for sc in self.scenarios] if relative else None
+        self.early_stopping = bool(early_stopping)
+        self._weights = [self._cost_weights(i, sc) for i, sc in enumerate(self.scenarios)]
+
+    def _cost_weights(self, index: int, scenario: Scenario) -> np.ndarray | None:
+        """The cost as weights (3, N_CH) of the raw ITAE, peak and RMS rows, or None (flow terms)."""
+        w = np.zeros((3, layout.N_CH))
+        for key, weight in self.terms.items():
+            if self._norm is not None:
+                weight = weight / self._norm[index][key]
+            if key in OBJECTIVES:
+                w[0, list(TYPE1_ROWS if key == "type1" else TYPE2_ROWS)] += weight
+                continue
+            kind, _, name = key.partition(".")
+            ch = channel_index(name)
+            if layout.C_FLOW <= ch.row < layout.C_FLOW + 3:
+                return None
+            scale = {"sprung_mass": self.aircraft.sprung_mass * scenario.mass_factor,
+                     "pitch_inertia": self.aircraft.pitch_inertia}.get(ch.scale, 1.0)
+            w[("itae", "peak", "rms").index(kind), ch.row] += weight * scale
+        if not (np.isfinite(w).all() and (w >= 0).all()):
+            return None  # e.g. a passive norm of zero: no early stopping
+        return w
 
     def _passive_norm(self, scenario: Scenario) -> dict[str, float]:
         resp = simulate(self.aircraft, scenario, load_design("passive"), record=False, sample_rate=self.sample_rate)
@@ -111,18 +144,35 @@ class TouchdownProblem(Problem):
             total += weight * value
         return total
 
-    def costs(self, arrays: DesignArrays) -> np.ndarray:
-        """Per-scenario costs of a batch, shape (n_scenarios, n)."""
+    def costs(self, arrays: DesignArrays, bound: np.ndarray | None = None) -> np.ndarray:
+        """Per-scenario costs of a batch, shape (n_scenarios, n).
+
+        With ``bound`` (n,), a design may stop once its cost in a scenario exceeds it
+        (every per-scenario cost is non-negative, so the aggregate does too); it then
+        gets a cost just above the bound in that scenario and is stopped at once in
+        the later ones (cost 0 there, so that the aggregate stays above the bound).
+        """
         out = []
+        stopped = np.zeros(len(arrays), dtype=bool)
         for i, sc in enumerate(self.scenarios):
+            w = self._weights[i] if self.early_stopping and bound is not None else None
+            b = None if w is None else np.where(stopped, -np.inf, bound)
             resp = simulate(self.aircraft, sc, arrays, record=False, sample_rate=self.sample_rate,
-                            max_substeps=self.max_substeps)
+                            max_substeps=self.max_substeps, cost_weights=w, cost_bound=b)
             self.n_simulations += len(arrays)
-            out.append(self._cost(resp, i))
+            self.simulated_time += float(resp.t_end.sum())
+            cost = self._cost(resp, i)
+            if w is not None and resp.stopped.any():
+                partial = (w[0] * resp.raw_itae + w[1] * resp.raw_peak + w[2] * resp.raw_rms).sum(axis=1)
+                new = resp.stopped & ~stopped
+                cost = np.where(new, np.maximum(partial, np.nextafter(b, np.inf)), cost)
+                cost = np.where(stopped, 0.0, cost)  # already above its bound in an earlier scenario
+                stopped |= new
+            out.append(cost)
         return np.array(out)
 
-    def _evaluate(self, X):
-        c = self.costs(self.space.arrays(X))
+    def _evaluate(self, X, bound=None):
+        c = self.costs(self.space.arrays(X), bound)
         return c.max(axis=0) if self.aggregate == "max" else c.sum(axis=0)
 
     def evaluate_designs(self, designs: Sequence[Design]) -> np.ndarray:

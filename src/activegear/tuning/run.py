@@ -59,17 +59,21 @@ def optimize_design(aircraft: Aircraft, scenarios: list[Scenario], *, objective=
                     space: DesignSpace | None = None, checkpoint: str | os.PathLike | None = None,
                     resume: bool = False, progress=None, name: str | None = None,
                     max_substeps: int = 64, algorithm: str = "bees",
-                    max_evaluations: int | None = None) -> DesignOptimization:
+                    max_evaluations: int | None = None, early_stopping: bool = True) -> DesignOptimization:
     """Optimize the 14 design values with the Bees Algorithm (or a baseline for comparison).
 
     ``algorithm="de"`` (scipy differential evolution) and ``"cmaes"`` (the ``cma``
     package) run on the same problem with a budget of ``max_evaluations``
     simulations; they have no checkpoint.
 
+    ``early_stopping`` lets the simulator drop a candidate as soon as it cannot
+    matter to the colony; the result is the same without it.
+
     Returns a :class:`DesignOptimization`; raises :class:`SimulationError` when every
     candidate diverged (no feasible design).
     """
-    problem = TouchdownProblem(aircraft, scenarios, objective=objective, space=space, max_substeps=max_substeps)
+    problem = TouchdownProblem(aircraft, scenarios, objective=objective, space=space, max_substeps=max_substeps,
+                               early_stopping=early_stopping)
     if resume and checkpoint is not None:
         check_checkpoint(problem, settings or BeesSettings(), checkpoint, seed=seed)
     if algorithm == "bees":
