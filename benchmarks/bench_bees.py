@@ -9,10 +9,13 @@ rotated Ackley) of:
   shrinking 0.6 and abandonment after 10 failures, chosen on tuning seeds, see
   :mod:`activegear.optimize.bees`), and with its best small colony;
 * the ``bees-algorithm`` 2.x package (import ``bees_algorithm``) in its batch mode
-  (``vectorized=True``), with exactly the same paper colony *and options* (the
-  PASS/FAIL comparison), with the paper colony and its own default options
-  (``shrink_factor=0.2, stagnation_limit=10``; supplementary), and with *its* best
-  small colony;
+  (``vectorized=True``), with the paper colony and its own default options
+  (``shrink_factor=0.2, stagnation_limit=10``), and with *its* best small colony;
+  these two rows are the PASS/FAIL comparison: each package as a user gets it,
+  given the paper's colony or its best small one;
+* ``bees-algorithm`` with the paper colony and *our* options (supplementary): with
+  identical colonies and options the two packages run the same algorithm, so this
+  row may only differ from ours by chance; a Mann-Whitney test says whether it does;
 * :func:`scipy.optimize.differential_evolution` and CMA-ES (``cma``), through
   :mod:`activegear.optimize.baselines`;
 
@@ -76,7 +79,7 @@ def _full_first_batch(settings: BeesSettings) -> BeesSettings:
 
 #: the paper's colony with our default options (shrink=0.6, stlim=10)
 PAPER = _full_first_batch(BeesSettings(n=200, m=30, e=8, nep=16, nsp=7, ngh=100))
-#: the paper's colony with bees_algorithm's own default options (supplementary row)
+#: the paper's colony with bees_algorithm's own default options (what its users get)
 PAPER_THEIR_DEFAULTS = BeesSettings(n=200, m=30, e=8, nep=16, nsp=7, ngh=100, shrink=0.8, stlim=10)
 #: best small colonies found by ``--tune`` (see the module docstring)
 OURS_SMALL = _full_first_batch(BeesSettings(n=15, m=2, e=1, nep=30, nsp=5, ngh=100, shrink=0.8, stlim=5))
@@ -162,8 +165,8 @@ def _label(settings: BeesSettings) -> str:
 def methods() -> dict[str, Callable[[Problem, int, int], Run]]:
     return {
         "ours, paper colony": lambda p, b, s: run_ours(PAPER, p, b, s),
-        "bees-algorithm, paper colony": lambda p, b, s: run_theirs(PAPER, p, b, s),
-        "bees-algorithm, paper colony, its default options": lambda p, b, s: run_theirs(PAPER_THEIR_DEFAULTS, p, b, s),
+        "bees-algorithm, paper colony": lambda p, b, s: run_theirs(PAPER_THEIR_DEFAULTS, p, b, s),
+        "bees-algorithm, paper colony, our options": lambda p, b, s: run_theirs(PAPER, p, b, s),
         "ours, small colony": lambda p, b, s: run_ours(OURS_SMALL, p, b, s),
         "bees-algorithm, small colony": lambda p, b, s: run_theirs(THEIRS_SMALL, p, b, s),
         "scipy differential_evolution": run_de,
@@ -264,12 +267,11 @@ def main(argv: list[str] | None = None) -> int:
     from scipy.stats import mannwhitneyu
 
     print("Two-sided Mann-Whitney U p-values, ours vs bees-algorithm (final costs of the seeds):")
+    pairs = {colony: (f"ours, {colony}", f"bees-algorithm, {colony}") for colony in ("paper colony", "small colony")}
+    pairs["paper colony, same options"] = ("ours, paper colony", "bees-algorithm, paper colony, our options")
     pvalues = {
-        colony: {
-            f: float(mannwhitneyu(finals[f"ours, {colony}"][f], finals[f"bees-algorithm, {colony}"][f]).pvalue)
-            for f in TEST_PROBLEMS
-        }
-        for colony in ("paper colony", "small colony")
+        label: {f: float(mannwhitneyu(finals[a][f], finals[b][f]).pvalue) for f in TEST_PROBLEMS}
+        for label, (a, b) in pairs.items()
     }
     print(pd.DataFrame(pvalues).T.to_string(float_format=lambda v: f"{v:.2f}"))
     print()
@@ -288,19 +290,17 @@ def main(argv: list[str] | None = None) -> int:
     for colony in ("paper colony", "small colony"):
         value = costs[f"ours, {colony}"]
         targets.append((f"ours overhead < 1 us per evaluation ({colony}: {value:.3f} us)", value < 1.0, ""))
-    for text, ok, why in targets:
-        print(f"{'PASS' if ok else 'FAIL'}: {text}{' -- ' + why if why else ''}")
-    for colony in ("paper colony", "small colony"):
-        ours, theirs = finals[f"ours, {colony}"], finals[f"bees-algorithm, {colony}"]
+    for colony, (a, b) in pairs.items():
+        ours, theirs = finals[a], finals[b]
         significantly_worse = [
             f
             for f, p in pvalues[colony].items()
             if p < 0.05 and np.median(ours[f]) > np.median(theirs[f])
         ]
-        print(
-            f"INFO ({colony}): functions where ours is significantly worse (p < 0.05): "
-            + (", ".join(significantly_worse) if significantly_worse else "none")
-        )
+        targets.append((f"ours nowhere significantly worse than bees-algorithm, p < 0.05 ({colony})",
+                        not significantly_worse, ", ".join(significantly_worse)))
+    for text, ok, why in targets:
+        print(f"{'PASS' if ok else 'FAIL'}: {text}{' -- ' + why if why else ''}")
     return 0 if all(ok for _, ok, _ in targets) else 1
 
 

@@ -235,7 +235,10 @@ class Algorithm(abc.ABC):
         self._require_setup()
         assert self.problem is not None
         X = self.ask()
-        self.tell(self.problem.evaluate(X, bound=self.bounds()))
+        if getattr(self.problem, "supports_bound", False):
+            self.tell(self.problem.evaluate(X, bound=self.bounds()))
+        else:
+            self.tell(self.problem.evaluate(X))
 
     def bounds(self) -> NDArray[np.float64] | None:
         """For the pending batch, the cost above which each candidate cannot change the run, or None.
