@@ -47,7 +47,7 @@ def main() -> None:
     n = run.problem.n_simulations
     print(f"{run.result.nit} iterations, {run.result.nfev} evaluations, {n} ten-second landings in {wall:.1f} s "
           f"({n / wall:.0f} landings/s, {wall / n * 1e3:.2f} ms per landing)")
-    simulated = run.problem.simulated_time / (n * scenario.duration)
+    simulated = run.problem.simulated_fraction
     print(f"early stopping {'off' if args.no_early_stopping else 'on'}: {100 * simulated:.1f} % of the "
           f"{n} x {scenario.duration:g} s simulated")
     print(f"best {args.objective}: {run.result.fun:.6g}; " + ", ".join(f"{k} {v:.6g}" for k, v in run.baseline_costs.items()))

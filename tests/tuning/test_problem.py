@@ -134,9 +134,9 @@ def test_early_stopping_gives_the_identical_run(a320, short, objective, scenario
     da, db = a.history.to_dict(), b.history.to_dict()
     da.pop("elapsed"), db.pop("elapsed")
     assert da == db
-    simulated = cut.problem.simulated_time / (cut.problem.n_simulations * short.duration)
+    assert full.problem.simulated_fraction == 1.0
     assert full.problem.simulated_time == pytest.approx(full.problem.n_simulations * short.duration)
-    assert simulated < 0.9  # candidates were stopped early
+    assert cut.problem.simulated_fraction < 0.9  # candidates were stopped early
 
 
 def test_stopped_costs_lie_above_their_bound(a320, short):

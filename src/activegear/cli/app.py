@@ -200,9 +200,8 @@ def optimize(objective, scenarios, aircraft, iterations, evaluations, time_limit
 
     r = run.result
     err.print(f"{escape(r.message)}: best cost {r.fun:.6g} after {r.nit} iterations, {r.nfev} simulations, {r.elapsed:.1f} s")
-    full = run.problem.n_simulations * sum(s.duration for s in scs) / len(scs)
-    if full > 0 and run.problem.simulated_time < full:
-        err.print(f"early stopping: {run.problem.simulated_time / full:.0%} of the landing time was simulated")
+    if run.problem.simulated_fraction < 1.0:
+        err.print(f"early stopping: {run.problem.simulated_fraction:.0%} of the landing time was simulated")
     for name, cost in run.baseline_costs.items():
         err.print(escape(f"  {name:8s} cost {cost:.6g}"))
     if out_dir is not None:

@@ -104,8 +104,9 @@ class TouchdownProblem(Problem):
         self.sample_rate = sample_rate
         self.max_substeps = max_substeps
         self.n_simulations = 0
-        #: Touchdown time actually simulated [s] (less than n_simulations x duration with early stopping).
+        #: Touchdown time simulated [s], and what it would have been without early stopping.
         self.simulated_time = 0.0
+        self.requested_time = 0.0
         relative = len(self.scenarios) > 1 or any(k not in OBJECTIVES for k in self.terms)
         self._norm = [self._passive_norm(sc) for sc in self.scenarios] if relative else None
         self.early_stopping = bool(early_stopping)
@@ -161,6 +162,7 @@ class TouchdownProblem(Problem):
                             max_substeps=self.max_substeps, cost_weights=w, cost_bound=b)
             self.n_simulations += len(arrays)
             self.simulated_time += float(resp.t_end.sum())
+            self.requested_time += len(arrays) * sc.duration
             cost = self._cost(resp, i)
             if w is not None and resp.stopped.any():
                 partial = (w[0] * resp.raw_itae + w[1] * resp.raw_peak + w[2] * resp.raw_rms).sum(axis=1)
@@ -170,6 +172,11 @@ class TouchdownProblem(Problem):
                 stopped |= new
             out.append(cost)
         return np.array(out)
+
+    @property
+    def simulated_fraction(self) -> float:
+        """Share of the requested touchdown time that was simulated (1 without early stopping)."""
+        return self.simulated_time / self.requested_time if self.requested_time else 1.0
 
     def _evaluate(self, X, bound=None):
         c = self.costs(self.space.arrays(X), bound)
