@@ -5,7 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from activegear.optimize import BeesAlgorithm, BeesSettings, FunctionProblem, MaxIterations, Problem, minimize
+from activegear.optimize import (
+    BeesAlgorithm,
+    BeesSettings,
+    FunctionProblem,
+    MaxIterations,
+    Problem,
+    minimize,
+)
 from activegear.optimize.testfunctions import rastrigin
 
 

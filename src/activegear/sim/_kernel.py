@@ -46,7 +46,20 @@ N_PARAM = 63
 
 # Channel rows of the metrics and recordings (defined with the channel names).
 from activegear.signals.layout import (  # noqa: E402
-    C_F, C_FLOW, C_FS, C_FT, C_L, C_Q, C_QD, C_QDD, C_RA, C_RD, C_RV, N_CH, N_CH_ACTIVE, N_CH_PASSIVE,
+    C_F,
+    C_FLOW,
+    C_FS,
+    C_FT,
+    C_L,
+    C_Q,
+    C_QD,
+    C_QDD,
+    C_RA,
+    C_RD,
+    C_RV,
+    N_CH,
+    N_CH_ACTIVE,
+    N_CH_PASSIVE,
 )
 
 BOUND_DISP = 10.0   # m
@@ -55,7 +68,13 @@ NEWTON_MAXIT = 40
 #: Samples between two checks of the partial cost against a row's bound.
 CHECK_EVERY = 50
 
-from activegear.errors import STATUS_BOUND, STATUS_LOOP, STATUS_NONFINITE, STATUS_OK, STATUS_STOPPED  # noqa: E402
+from activegear.errors import (  # noqa: E402
+    STATUS_BOUND,
+    STATUS_LOOP,
+    STATUS_NONFINITE,
+    STATUS_OK,
+    STATUS_STOPPED,
+)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -325,9 +344,9 @@ def _run_one(p, y0, nsub, n_samples, dt_sample, record_every, cost_w, bound, sum
                 rec[c, j] = aux[c]
         if s == n_samples:
             break
-        if s % CHECK_EVERY == 0 and bound < math.inf and s > 0:
-            if _partial_cost(cost_w, n_ch, n_samples, sumsq, peak, itae) > bound:
-                return STATUS_STOPPED, s
+        if (s % CHECK_EVERY == 0 and bound < math.inf and s > 0
+                and _partial_cost(cost_w, n_ch, n_samples, sumsq, peak, itae) > bound):
+            return STATUS_STOPPED, s
         for sub in range(nsub):
             if sub > 0:
                 if not _rhs(y, p, lw, latch, k1, noaux):
