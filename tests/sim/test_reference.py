@@ -92,3 +92,18 @@ def test_limits_match_reference(a320, three_point, presets_designs):
     ref = reference_measures(a320, scenario, limited, method="LSODA", rtol=1e-10, atol=1e-12)
     worst, where = compare_to_reference(resp, 1, ref, floor=1e-6)
     assert worst < REFERENCE_TOL, where
+
+
+@pytest.mark.parametrize("ks", [1.5e6, 1e9])
+def test_passive_designs_are_stepped_exactly(a320, presets_designs, ks):
+    # linear: y(t + dt) = exp(S dt) y(t), exact at the samples, at any stiffness (RK4 would need
+    # about 40 substeps per sample at ks = 1e9)
+    passive = presets_designs[0]
+    design = dataclasses.replace(passive, nose=dataclasses.replace(passive.nose, ks=ks),
+                                 main=dataclasses.replace(passive.main, ks=ks))
+    scenario = dataclasses.replace(load_scenario("sensitivity"), duration=3.0)
+    resp = simulate(a320, scenario, design, record=False, max_substeps=4)
+    assert resp.success[0] and resp.substeps[0] == 1
+    ref = reference_measures(a320, scenario, design, method="LSODA", rtol=1e-10, atol=1e-12)
+    worst, where = compare_to_reference(resp, 0, ref, floor=1e-6)
+    assert worst < 1e-5, where  # the reference's own error, not ours: 6e-9 at the A320's ks

@@ -1,5 +1,9 @@
 """Compiled core: fixed-step RK4 over a batch of touchdowns (numba only).
 
+A passive design in a landing without sequential contact is linear, ``ẏ = S y``:
+it is stepped exactly, ``y(t + Δt) = exp(S Δt) y(t)``, with the transition matrix
+that ``_pack`` puts in its parameter row (``P_EXACT``, ``P_PHI``).
+
 Everything here works on float64 arrays laid out by ``_pack``; no config objects,
 no I/O, no raising. Failures are written as status codes (``errors.STATUS_*``).
 
@@ -42,7 +46,9 @@ P_UNILATERAL = 57
 P_ACTIVE = 58
 P_QC = 59
 P_KAPPA = 62
-N_PARAM = 63
+P_EXACT = 63
+P_PHI = 64  # 144 values: the transition matrix over one sample, row-major
+N_PARAM = 208
 
 # Channel rows of the metrics and recordings (defined with the channel names).
 from activegear.signals.layout import (  # noqa: E402
@@ -295,6 +301,19 @@ def _partial_cost(w, n_ch, n_samples, sumsq, peak, itae):
     return total
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _linear_step(y, p, yt):
+    """``y <- Φ y`` with ``Φ`` at ``p[P_PHI:]`` (row-major); sums in pairs for a shorter dependency chain."""
+    y0, y1, y2, y3, y4, y5 = y[0], y[1], y[2], y[3], y[4], y[5]
+    y6, y7, y8, y9, y10, y11 = y[6], y[7], y[8], y[9], y[10], y[11]
+    for r in range(12):
+        b = P_PHI + 12 * r
+        yt[r] = (((p[b] * y0 + p[b + 1] * y1 + p[b + 2] * y2) + (p[b + 3] * y3 + p[b + 4] * y4 + p[b + 5] * y5))
+                 + ((p[b + 6] * y6 + p[b + 7] * y7 + p[b + 8] * y8) + (p[b + 9] * y9 + p[b + 10] * y10 + p[b + 11] * y11)))
+    for r in range(12):
+        y[r] = yt[r]
+
+
 @njit(cache=True, error_model="numpy")
 def _check(y):
     for k in range(12):
@@ -326,6 +345,8 @@ def _run_one(p, y0, nsub, n_samples, dt_sample, record_every, cost_w, bound, sum
     latch = np.zeros(3)
     h = dt_sample / nsub
     n_ch = N_CH_ACTIVE if p[P_ACTIVE] > 0.0 else N_CH_PASSIVE
+    exact = p[P_EXACT] > 0.0
+    steps = 0 if exact else nsub  # RK4 steps per sample
     for c in range(N_CH):
         sumsq[c] = 0.0
         peak[c] = 0.0
@@ -347,7 +368,9 @@ def _run_one(p, y0, nsub, n_samples, dt_sample, record_every, cost_w, bound, sum
         if (s % CHECK_EVERY == 0 and bound < math.inf and s > 0
                 and _partial_cost(cost_w, n_ch, n_samples, sumsq, peak, itae) > bound):
             return STATUS_STOPPED, s
-        for sub in range(nsub):
+        if exact:
+            _linear_step(y, p, yt)
+        for sub in range(steps):
             if sub > 0:
                 if not _rhs(y, p, lw, latch, k1, noaux):
                     return STATUS_LOOP, s

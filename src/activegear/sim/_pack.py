@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg
 
 from activegear.config.schema import Aircraft, Design, Scenario
 from activegear.model.aircraft import body_mass, kinematic_matrix, loop_matrix
@@ -94,8 +95,8 @@ def pack(aircraft: Aircraft, scenario: Scenario, arrays: DesignArrays, *, sample
     params : ndarray, shape (n, N_PARAM)
     y0 : ndarray, shape (n, 12)
     nsub : ndarray of int64, shape (n,)
-        RK4 steps per sample interval; ``-1`` where more than ``max_substeps``
-        would be needed (the row is flagged as too stiff and not run).
+        RK4 steps per sample interval (1 for a row stepped exactly); ``-1`` where
+        more than ``max_substeps`` would be needed (flagged as too stiff, not run).
     """
     n = len(arrays)
     mass = body_mass(aircraft, scenario.mass_factor)
@@ -119,18 +120,39 @@ def pack(aircraft: Aircraft, scenario: Scenario, arrays: DesignArrays, *, sample
     P[:, K.P_FMAX:K.P_FMAX + 3] = arrays.actuator["force_limit"][:, None]
     P[:, K.P_GAP:K.P_GAP + 3] = gaps
     P[:, K.P_UNILATERAL] = 1.0 if scenario.touchdown == "sequential" else 0.0
-    P[:, K.P_ACTIVE] = arrays.active.any(axis=1)
+    # an actuator with zero gains never moves its valve: such a gear is passive
+    acting = arrays.active & ((g["kp"] != 0) | (g["ki"] != 0) | (g["kd"] != 0))
+    P[:, K.P_ACTIVE] = acting.any(axis=1)
     P[:, K.P_QC:K.P_QC + 3] = qc
     with np.errstate(divide="ignore", invalid="ignore"):
         kappa = np.where(arrays.active, np.where(c2 > 0, c2 / c1, 0.0), 0.0)
     P[:, K.P_KAPPA] = np.nan_to_num(kappa, nan=np.inf).max(axis=1)
+    exact = _exact_rows(P, mass, B, aircraft, scenario, sample_dt)
     h = step_limit(mass, B, arrays, c1, c2, scenario.sink_speed, aircraft, scenario.duration)
     with np.errstate(divide="ignore", invalid="ignore"):
         need = np.ceil(sample_dt / h)
     nsub = np.where(np.isfinite(need), np.maximum(need, 1), np.inf)
+    nsub[exact] = 1  # stepped exactly: no substeps, stable at any stiffness
     bad = nsub > max_substeps
     nsub = np.where(bad, -1, nsub).astype(np.int64)
     return P, y0, nsub
+
+
+def _exact_rows(P, mass, B, aircraft: Aircraft, scenario: Scenario, sample_dt: float) -> np.ndarray:
+    """Mark the linear rows (passive, simultaneous contact) and store ``exp(S Δt)`` in them; returns the mask."""
+    exact = (P[:, K.P_ACTIVE] == 0.0) & (P[:, K.P_UNILATERAL] == 0.0)
+    if not exact.any():
+        return exact
+    struts = P[:, [*range(K.P_KS, K.P_KS + 3), *range(K.P_CS, K.P_CS + 3)]]
+    unique, inverse = np.unique(struts[exact], axis=0, return_inverse=True)  # often one passive design
+    S = state_matrix(mass, B, aircraft.tyre_stiffness.as_tuple(), np.zeros((len(unique), 3)), unique[:, 3:], unique[:, :3])
+    with np.errstate(all="ignore"):
+        phi = scipy.linalg.expm(S * sample_dt) if np.isfinite(S).all() else None
+    if phi is None or not np.isfinite(phi).all():
+        return np.zeros_like(exact)  # left to RK4, which flags what is wrong
+    P[exact, K.P_PHI:K.P_PHI + 144] = phi.reshape(len(unique), 144)[inverse.ravel()]
+    P[exact, K.P_EXACT] = 1.0
+    return exact
 
 
 def step_limit(mass, B, arrays: DesignArrays, c1, c2, sink_speed, aircraft: Aircraft, duration: float) -> np.ndarray:

@@ -105,9 +105,10 @@ def simulate(
     designs : Design, sequence of Design, or DesignArrays
         The batch; all designs run at once on every core.
     sample_rate : float, optional
-        Rate of the grid on which RMS, peak and ITAE are computed [Hz]. The RK4
-        step is this interval divided by a per-design number of substeps, chosen
-        from the linearised system's spectral radius.
+        Rate of the grid on which RMS, peak and ITAE are computed [Hz]. A passive
+        design (with simultaneous contact) is stepped exactly over this interval by
+        its transition matrix; otherwise the RK4 step is this interval divided by a
+        per-design number of substeps, chosen from the linearised system's eigenvalues.
     output_rate : float, optional
         Rate of the recorded time histories [Hz]; must divide ``sample_rate``.
     record : bool, optional
