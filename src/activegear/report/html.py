@@ -121,7 +121,8 @@ def build_blocks(r: ReproductionResult) -> list:
         f"Each translational coordinate starts at the sink speed ({r.scenarios['level'].sink_speed:g} m/s; "
         f"{r.scenarios['sensitivity'].sink_speed:g} m/s with a sprung mass ×{r.scenarios['sensitivity'].mass_factor:g} "
         "in the sensitivity case).",
-        "Measures: RMS over the simulated 10 s on a 1000 Hz grid (fixed-step RK4 with substeps). Momentum is "
+        "Measures: RMS over the simulated 10 s on a 1000 Hz grid (passive designs stepped exactly, active ones by "
+        "fixed-step RK4 with substeps). Momentum is "
         "M·ż and I·θ̇; suspension travel and impact force are the nose gear's. PSDs are FFT-based "
         "(periodogram of the 100 Hz recorded histories).",
     ]))
