@@ -281,26 +281,22 @@ def sensitivity_change(nominal: float, plus20: float) -> float:
     The paper's entries follow from its Table 8 with the +20 % value as the
     denominator, e.g. (0.0263 − 0.0220)/0.0263 = 16.3 %.
     """
-    if not (math.isfinite(nominal) and math.isfinite(plus20)) or plus20 == 0:
-        return math.inf
-    return (plus20 - nominal) / plus20 * 100.0
-
-
-def _diff_pct(ours: float, ref: float | None) -> float | None:
-    """(ours − paper)/paper·100 [%]; None without a paper value; inf where ours diverged."""
-    if ref is None:
-        return None
-    if not math.isfinite(ours):
-        return math.inf
-    return (ours - ref) / ref * 100.0
+    return improvement(plus20, nominal)
 
 
 def _diff_pp(ours: float, ref: float | None) -> float | None:
+    """ours − paper (percentage points); None without a paper value; inf where ours diverged."""
     if ref is None:
         return None
     if not math.isfinite(ours):
         return math.inf
     return ours - ref
+
+
+def _diff_pct(ours: float, ref: float | None) -> float | None:
+    """(ours − paper)/paper·100 [%]; None without a paper value; inf where ours diverged."""
+    d = _diff_pp(ours, ref)
+    return d if d is None or not math.isfinite(d) else d / ref * 100.0
 
 
 def _unit(measure: str) -> str:

@@ -66,6 +66,16 @@ MEASURES = (
 )
 
 
+def channel_scale(name: str, aircraft, mass_factor: float = 1.0) -> float:
+    """Factor from channel ``name``'s raw row to its SI value: M (times the mass factor), I_pitch or 1."""
+    scale = channel_index(name).scale
+    if scale == "sprung_mass":
+        return aircraft.sprung_mass * mass_factor
+    if scale == "pitch_inertia":
+        return aircraft.pitch_inertia
+    return 1.0
+
+
 def channel_index(name: str) -> Channel:
     """The channel called ``name``; a clear KeyError lists the valid names."""
     try:

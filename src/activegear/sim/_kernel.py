@@ -346,6 +346,7 @@ def _run_one(p, y0, nsub, n_samples, dt_sample, record_every, cost_w, bound, sum
     h = dt_sample / nsub
     n_ch = N_CH_ACTIVE if p[P_ACTIVE] > 0.0 else N_CH_PASSIVE
     exact = p[P_EXACT] > 0.0
+    unilateral = p[P_UNILATERAL] > 0.0
     steps = 0 if exact else nsub  # RK4 steps per sample
     for c in range(N_CH):
         sumsq[c] = 0.0
@@ -388,9 +389,10 @@ def _run_one(p, y0, nsub, n_samples, dt_sample, record_every, cost_w, bound, sum
                 return STATUS_LOOP, s
             for k in range(12):
                 y[k] += h / 6.0 * (k1[k] + 2.0 * (k2[k] + k3[k]) + k4[k])
-            for i in range(3):
-                if y[3 + i] >= p[P_GAP + i]:
-                    latch[i] = 1.0
+            if unilateral:
+                for i in range(3):
+                    if y[3 + i] >= p[P_GAP + i]:
+                        latch[i] = 1.0
         st = _check(y)
         if st != STATUS_OK:
             return st, s
@@ -398,9 +400,12 @@ def _run_one(p, y0, nsub, n_samples, dt_sample, record_every, cost_w, bound, sum
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def simulate_batch(params, y0, nsub, n_samples, dt_sample, record_every, cost_w, bound,
+def simulate_batch(order, params, y0, nsub, n_samples, dt_sample, record_every, cost_w, bound,
                    sumsq, peak, itae, status, last, rec):
     """Integrate every row of ``params``/``y0`` (rows with ``nsub <= 0`` are skipped).
+
+    The threads split ``order`` (a permutation of the rows) into contiguous chunks,
+    so the caller can deal costly and cheap rows out evenly without moving data.
 
     ``cost_w`` (n_batch, 3, N_CH) weighs the ITAE, peak and RMS of every channel and
     ``bound`` (n_batch,) is the cost above which a row may stop early (``inf``: never).
@@ -409,8 +414,8 @@ def simulate_batch(params, y0, nsub, n_samples, dt_sample, record_every, cost_w,
     sample grid ``t_s = s*dt_sample, s = 0..n_samples``; ``status`` and ``last``
     (n_batch,); ``rec`` (n_batch, N_CH, n_rec) every ``record_every`` samples.
     """
-    n = params.shape[0]
-    for i in prange(n):
+    for k in prange(order.shape[0]):
+        i = order[k]
         if nsub[i] <= 0:
             continue
         st, s = _run_one(params[i], y0[i], nsub[i], n_samples, dt_sample, record_every, cost_w[i], bound[i],

@@ -128,11 +128,11 @@ def pack(aircraft: Aircraft, scenario: Scenario, arrays: DesignArrays, *, sample
         kappa = np.where(arrays.active, np.where(c2 > 0, c2 / c1, 0.0), 0.0)
     P[:, K.P_KAPPA] = np.nan_to_num(kappa, nan=np.inf).max(axis=1)
     exact = _exact_rows(P, mass, B, aircraft, scenario, sample_dt)
-    h = step_limit(mass, B, arrays, c1, c2, scenario.sink_speed, aircraft, scenario.duration)
+    # a row stepped exactly needs no substeps at any stiffness (h = inf)
+    h = step_limit(mass, B, arrays, c1, c2, scenario.sink_speed, aircraft, scenario.duration, rows=~exact)
     with np.errstate(divide="ignore", invalid="ignore"):
         need = np.ceil(sample_dt / h)
     nsub = np.where(np.isfinite(need), np.maximum(need, 1), np.inf)
-    nsub[exact] = 1  # stepped exactly: no substeps, stable at any stiffness
     bad = nsub > max_substeps
     nsub = np.where(bad, -1, nsub).astype(np.int64)
     return P, y0, nsub
@@ -155,8 +155,11 @@ def _exact_rows(P, mass, B, aircraft: Aircraft, scenario: Scenario, sample_dt: f
     return exact
 
 
-def step_limit(mass, B, arrays: DesignArrays, c1, c2, sink_speed, aircraft: Aircraft, duration: float) -> np.ndarray:
+def step_limit(mass, B, arrays: DesignArrays, c1, c2, sink_speed, aircraft: Aircraft, duration: float,
+               rows: np.ndarray | None = None) -> np.ndarray:
     """Largest RK4 step [s] of each row, from the eigenvalues of its linearised system, shape (n,).
+
+    Only the ``rows`` (a mask, all by default) are computed; the others get ``inf``.
 
     Two limits, the smaller wins: stability and damping of the fastest mode
     (``|λ|·h <= STEP_FACTOR``), and accuracy of every mode over its lifetime — RK4's
@@ -171,9 +174,10 @@ def step_limit(mass, B, arrays: DesignArrays, c1, c2, sink_speed, aircraft: Airc
     kp, ki, kd = (np.where(arrays.active, g[k], 0.0) for k in ("kp", "ki", "kd"))
     slope = c1 + 2.0 * c2 * np.abs(kp * sink_speed)
     S = state_matrix(mass, B, aircraft.tyre_stiffness.as_tuple(), slope * kd, g["cs"] + slope * kp, g["ks"] + slope * ki)
-    h = np.zeros(len(arrays))
+    rows = np.ones(len(arrays), dtype=bool) if rows is None else rows
+    h = np.where(rows, 0.0, np.inf)
     with np.errstate(all="ignore"):
-        ok = np.isfinite(S).all(axis=(1, 2))
+        ok = np.isfinite(S).all(axis=(1, 2)) & rows
         if ok.any():
             lam = np.linalg.eigvals(S[ok])
             mag = np.abs(lam)

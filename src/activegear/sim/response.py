@@ -14,8 +14,8 @@ import numpy as np
 
 from activegear.config.schema import Aircraft, Scenario
 from activegear.errors import STATUS_MESSAGES, STATUS_OK, STATUS_STOPPED
-from activegear.signals.channels import CHANNELS, MEASURES, channel_index
-from activegear.signals.measures import TYPE1_ROWS, TYPE2_ROWS, psd as _psd
+from activegear.signals.channels import CHANNELS, MEASURES, channel_index, channel_scale
+from activegear.signals.measures import objective_type1, objective_type2, psd as _psd
 
 SCHEMA_VERSION = 1
 
@@ -82,12 +82,7 @@ class TouchdownResponse:
 
     # ------------------------------------------------------------------ channels
     def _scale(self, name: str) -> float:
-        ch = channel_index(name)
-        if ch.scale == "sprung_mass":
-            return self.aircraft.sprung_mass * self.scenario.mass_factor
-        if ch.scale == "pitch_inertia":
-            return self.aircraft.pitch_inertia
-        return 1.0
+        return channel_scale(name, self.aircraft, self.scenario.mass_factor)
 
     def channel(self, name: str) -> np.ndarray:
         """Recorded time history of channel ``name``, shape (n_batch, n_rec), SI units."""
@@ -114,12 +109,12 @@ class TouchdownResponse:
     @property
     def type1(self) -> np.ndarray:
         """Objective ITAE type 1 (displacements, velocities, accelerations), shape (n_batch,)."""
-        return np.where(self.success, self.raw_itae[:, list(TYPE1_ROWS)].sum(axis=1), np.inf)
+        return np.where(self.success, objective_type1(self.raw_itae), np.inf)
 
     @property
     def type2(self) -> np.ndarray:
         """Objective ITAE type 2 (suspension and tyre forces), shape (n_batch,)."""
-        return np.where(self.success, self.raw_itae[:, list(TYPE2_ROWS)].sum(axis=1), np.inf)
+        return np.where(self.success, objective_type2(self.raw_itae), np.inf)
 
     def objective(self, name: str) -> np.ndarray:
         """``"type1"``, ``"type2"`` or ``"<rms|peak|itae>.<channel>"``, shape (n_batch,)."""

@@ -55,11 +55,11 @@ def check_grid(duration: float, sample_rate: float, output_rate: float = 100.0, 
     return float(sample_rate)
 
 
-def _balanced_order(nsub: np.ndarray, active: np.ndarray):
+def _balanced_order(nsub: np.ndarray, active: np.ndarray) -> np.ndarray:
     """Row order that gives every thread's contiguous chunk the same mix of cheap and costly rows."""
     threads = numba.get_num_threads()
     if threads < 2 or nsub.size < 2 * threads:
-        return None
+        return np.arange(nsub.size)
     cost = np.maximum(nsub, 0) * np.where(active, 2.5, 1.0)
     ranked = np.argsort(-cost, kind="stable")
     return np.concatenate([ranked[t::threads] for t in range(threads)])
@@ -160,15 +160,8 @@ def simulate(
     rec = np.zeros((n, K.N_CH, n_rec))
     cost_w, bound = _cost_arrays(n, cost_weights, cost_bound)
     order = _balanced_order(nsub, params[:, K.P_ACTIVE] > 0)
-    if order is None:
-        K.simulate_batch(params, y0, nsub, n_samples, dt, record_every, cost_w, bound, sumsq, peak, itae, status, last, rec)
-    else:
-        # the kernel splits rows into one contiguous chunk per thread: deal rows out by cost
-        out = [a[order] for a in (sumsq, peak, itae, status, last, rec)]
-        K.simulate_batch(params[order], y0[order], nsub[order], n_samples, dt, record_every,
-                         cost_w[order], bound[order], *out)
-        for a, b in zip((sumsq, peak, itae, status, last, rec), out):
-            a[order] = b
+    K.simulate_batch(order, params, y0, nsub, n_samples, dt, record_every, cost_w, bound,
+                     sumsq, peak, itae, status, last, rec)
     # flow is qc * valve displacement: its measures follow from those of the valve
     qc = params[:, K.P_QC:K.P_QC + 3]
     for acc in (peak, itae):

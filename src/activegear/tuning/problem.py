@@ -18,7 +18,7 @@ from activegear.config.schema import Aircraft, Design, Scenario
 from activegear.errors import ConfigError
 from activegear.optimize import Problem
 from activegear.signals import layout
-from activegear.signals.channels import CHANNELS, channel_index
+from activegear.signals.channels import CHANNELS, channel_index, channel_scale
 from activegear.signals.measures import TYPE1_ROWS, TYPE2_ROWS
 from activegear.sim import DesignArrays, simulate
 from activegear.tuning.space import DesignSpace
@@ -125,9 +125,7 @@ class TouchdownProblem(Problem):
             ch = channel_index(name)
             if layout.C_FLOW <= ch.row < layout.C_FLOW + 3:
                 return None
-            scale = {"sprung_mass": self.aircraft.sprung_mass * scenario.mass_factor,
-                     "pitch_inertia": self.aircraft.pitch_inertia}.get(ch.scale, 1.0)
-            w[("itae", "peak", "rms").index(kind), ch.row] += weight * scale
+            w[("itae", "peak", "rms").index(kind), ch.row] += weight * channel_scale(name, self.aircraft, scenario.mass_factor)
         if not (np.isfinite(w).all() and (w >= 0).all()):
             return None  # e.g. a passive norm of zero: no early stopping
         return w
@@ -150,7 +148,7 @@ class TouchdownProblem(Problem):
 
         With ``bound`` (n,), a design may stop once its cost in a scenario exceeds it
         (every per-scenario cost is non-negative, so the aggregate does too); it then
-        gets a cost just above the bound in that scenario and is stopped at once in
+        gets a cost just above the bound in that scenario and stops at the first check in
         the later ones (cost 0 there, so that the aggregate stays above the bound).
         """
         out = []
