@@ -38,20 +38,23 @@ def test_no_nan_in_measures_of_good_designs(a320, three_point, presets_designs):
 
 
 def test_kernel_matches_its_python_function(a320, three_point):
-    # compiled kernel against its own .py_func on a short run (same arithmetic)
+    # compiled group driver against its own .py_func on a short run (same arithmetic)
     from activegear.sim import _kernel as K
     from activegear.sim._pack import DesignArrays, pack
 
     designs = [load_design("passive"), load_design("ba2")]
     P, y0, nsub = pack(a320, three_point, DesignArrays.from_designs(designs), sample_dt=1e-3, max_substeps=64)
-    outs = []
-    for fn in (K._run_one, K._run_one.py_func):
-        ss, pk, it = np.zeros(K.N_CH), np.zeros(K.N_CH), np.zeros(K.N_CH)
-        st, last = fn(P[1], y0[1], nsub[1], 50, 1e-3, 0, np.zeros((3, K.N_CH)), np.inf, ss, pk, it, np.zeros((K.N_CH, 1)))
-        outs.append((ss, it, st))
-    np.testing.assert_allclose(outs[0][0], outs[1][0], rtol=1e-12, atol=1e-300)
-    np.testing.assert_allclose(outs[0][1], outs[1][1], rtol=1e-12, atol=1e-300)
-    assert outs[0][2] == outs[1][2] == 0
+    for row in (0, 1):  # one group of each kind: exact passive, RK4 active
+        outs = []
+        for fn in (K._run_group, K._run_group.py_func):
+            ss, pk, it = (np.zeros((2, K.N_CH)) for _ in range(3))
+            st, last = np.full(2, -9), np.zeros(2, dtype=np.int64)
+            fn(np.array([row]), P, y0, nsub, 50, 1e-3, 0, np.zeros((2, 3, K.N_CH)), np.full(2, np.inf),
+               ss, pk, it, st, last, np.zeros((2, K.N_CH, 1)), K._buffers())
+            outs.append((ss[row], it[row], st[row], last[row]))
+        np.testing.assert_allclose(outs[0][0], outs[1][0], rtol=1e-12, atol=1e-300)
+        np.testing.assert_allclose(outs[0][1], outs[1][1], rtol=1e-12, atol=1e-300)
+        assert outs[0][2] == outs[1][2] == 0 and outs[0][3] == outs[1][3] == 50
 
 
 def test_cost_bound_stops_only_the_designs_above_it(a320, three_point):

@@ -1,5 +1,12 @@
 """Compiled core: fixed-step RK4 over a batch of touchdowns (numba only).
 
+Each thread integrates its designs in lockstep groups of up to ``GROUP`` lanes.
+Every per-design quantity is a row of a flat array (lane ``j`` of row ``r`` at
+``r * G + j``) and every step is a loop over the lanes without calls or
+branches, which the compiler turns into SIMD instructions. A lane's arithmetic
+depends on its own data only, so a design's result does not depend on the
+designs that share its group.
+
 A passive design in a landing without sequential contact is linear, ``ẏ = S y``:
 it is stepped exactly, ``y(t + Δt) = exp(S Δt) y(t)``, with the transition matrix
 that ``_pack`` puts in its parameter row (``P_EXACT``, ``P_PHI``).
@@ -7,7 +14,7 @@ that ``_pack`` puts in its parameter row (``P_EXACT``, ``P_PHI``).
 Everything here works on float64 arrays laid out by ``_pack``; no config objects,
 no I/O, no raising. Failures are written as status codes (``errors.STATUS_*``).
 
-Per batch row the state is ``y = [q (6), q̇ (6)]``. The actuator's derivative term
+Per design the state is ``y = [q (6), q̇ (6)]``. The actuator's derivative term
 makes the valve displacement ``l`` depend on the relative acceleration, which
 depends on the actuator force: at every right-hand-side evaluation the three
 valve displacements are found by Newton's method on
@@ -17,7 +24,8 @@ valve displacements are found by Newton's method on
 where ``a0`` is the relative strut acceleration without actuator force and
 ``A = B M⁻¹ Bᵀ``. Its Jacobian ``I + diag(kd) A diag(f')`` is never singular
 for non-negative gains, so the root is unique; Newton is warm-started from the
-previous evaluation and converges in one to three iterations.
+previous evaluation and converges in one to three iterations. The lanes take
+their first steps together; the few still searching finish one at a time.
 """
 
 from __future__ import annotations
@@ -83,211 +91,349 @@ from activegear.errors import (  # noqa: E402
 )
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def _sat(x, limit):
-    if x > limit:
-        return limit
-    if x < -limit:
-        return -limit
-    return x
+#: Most designs one thread integrates in lockstep (the SIMD lanes of the loops below).
+GROUP = 64
+#: Row stride of every lane array: lane ``j`` of row ``r`` is ``A[r * G + j]``. Flat
+#: arrays with a stride known to the compiler let it prove the rows apart and vectorize.
+G = GROUP
+#: Newton passes over all lanes; lanes still searching after them finish one by one.
+NEWTON_PASSES = 1
 
+# Newton state of a lane (workspace row W_ST)
+SEARCHING = 0.0
+CONVERGED = 1.0
+BACKTRACK = 2.0  # the full step did not reduce the residual: finish with a line search
+FAILED = 3.0
 
-@njit(cache=True, inline="always", error_model="numpy")
-def _force(p, i, l):
-    """Actuator force of gear ``i`` at valve displacement ``l`` and its slope (0 when limited)."""
-    g = p[P_C1 + i] * l + p[P_C2 + i] * l * abs(l)
-    s = p[P_C1 + i] + 2.0 * p[P_C2 + i] * abs(l)
-    if abs(g) >= p[P_FMAX + i]:
-        return _sat(g, p[P_FMAX + i]), 0.0
-    return g, s
+#: Lane status while a design is still being integrated.
+ALIVE = -1
 
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _loop(l0, l1, l2, u0, u1, u2, p):
-    """Residual ``R(l) = l - sat(u - kd A f(l))`` of the algebraic loop and its Jacobian."""
-    g0, s0 = _force(p, 0, l0)
-    g1, s1 = _force(p, 1, l1)
-    g2, s2 = _force(p, 2, l2)
-    kd0, kd1, kd2 = p[P_KD + 0], p[P_KD + 1], p[P_KD + 2]
-    v0 = u0 - kd0 * (p[P_A + 0] * g0 + p[P_A + 1] * g1 + p[P_A + 2] * g2)
-    v1 = u1 - kd1 * (p[P_A + 3] * g0 + p[P_A + 4] * g1 + p[P_A + 5] * g2)
-    v2 = u2 - kd2 * (p[P_A + 6] * g0 + p[P_A + 7] * g1 + p[P_A + 8] * g2)
-    # rows whose command is limited do not depend on l
-    smooth = s0 > 0.0 and s1 > 0.0 and s2 > 0.0
-    if abs(v0) > p[P_LMAX + 0]:
-        v0 = _sat(v0, p[P_LMAX + 0])
-        kd0 = 0.0
-        smooth = False
-    if abs(v1) > p[P_LMAX + 1]:
-        v1 = _sat(v1, p[P_LMAX + 1])
-        kd1 = 0.0
-        smooth = False
-    if abs(v2) > p[P_LMAX + 2]:
-        v2 = _sat(v2, p[P_LMAX + 2])
-        kd2 = 0.0
-        smooth = False
-    return (l0 - v0, l1 - v1, l2 - v2,
-            1.0 + kd0 * p[P_A + 0] * s0, kd0 * p[P_A + 1] * s1, kd0 * p[P_A + 2] * s2,
-            kd1 * p[P_A + 3] * s0, 1.0 + kd1 * p[P_A + 4] * s1, kd1 * p[P_A + 5] * s2,
-            kd2 * p[P_A + 6] * s0, kd2 * p[P_A + 7] * s1, 1.0 + kd2 * p[P_A + 8] * s2, smooth)
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _rhs(y, p, lw, latch, dy, aux):
-    """Right-hand side at state ``y``; fills ``dy`` (12) and ``aux`` (N_CH, optional channels).
-
-    ``lw`` (3) holds the warm-start valve displacements and receives the solution.
-    ``latch`` (3) is 1 for a tyre that has met the runway (sequential touchdown):
-    before that a tyre only pushes, afterwards it is linear like the others.
-    Returns False when the algebraic loop fails to converge.
-    """
-    z, th, ph = y[0], y[1], y[2]
-    zd, thd, phd = y[6], y[7], y[8]
-    # strut kinematics rd = G q_body - q_gear
-    rd0 = p[P_G + 0] * z + p[P_G + 1] * th + p[P_G + 2] * ph - y[3]
-    rd1 = p[P_G + 3] * z + p[P_G + 4] * th + p[P_G + 5] * ph - y[4]
-    rd2 = p[P_G + 6] * z + p[P_G + 7] * th + p[P_G + 8] * ph - y[5]
-    rv0 = p[P_G + 0] * zd + p[P_G + 1] * thd + p[P_G + 2] * phd - y[9]
-    rv1 = p[P_G + 3] * zd + p[P_G + 4] * thd + p[P_G + 5] * phd - y[10]
-    rv2 = p[P_G + 6] * zd + p[P_G + 7] * thd + p[P_G + 8] * phd - y[11]
-    fp0 = p[P_KS + 0] * rd0 + p[P_CS + 0] * rv0
-    fp1 = p[P_KS + 1] * rd1 + p[P_CS + 1] * rv1
-    fp2 = p[P_KS + 2] * rd2 + p[P_CS + 2] * rv2
-    c0 = y[3] - p[P_GAP + 0]
-    c1 = y[4] - p[P_GAP + 1]
-    c2 = y[5] - p[P_GAP + 2]
-    if p[P_UNILATERAL] > 0.0:
-        if latch[0] == 0.0:
-            c0 = max(c0, 0.0)
-        if latch[1] == 0.0:
-            c1 = max(c1, 0.0)
-        if latch[2] == 0.0:
-            c2 = max(c2, 0.0)
-    ft0 = p[P_KT + 0] * c0
-    ft1 = p[P_KT + 1] * c1
-    ft2 = p[P_KT + 2] * c2
-    f0 = 0.0
-    f1 = 0.0
-    f2 = 0.0
-    l0 = 0.0
-    l1 = 0.0
-    l2 = 0.0
-    ok = True
-    if p[P_ACTIVE] > 0.0:
-        # a0: relative acceleration with the passive forces only, a0 = -A fp + ft / m
-        a00 = -(p[P_A + 0] * fp0 + p[P_A + 1] * fp1 + p[P_A + 2] * fp2) + ft0 * p[P_MINV + 3]
-        a01 = -(p[P_A + 3] * fp0 + p[P_A + 4] * fp1 + p[P_A + 5] * fp2) + ft1 * p[P_MINV + 4]
-        a02 = -(p[P_A + 6] * fp0 + p[P_A + 7] * fp1 + p[P_A + 8] * fp2) + ft2 * p[P_MINV + 5]
-        kd0, kd1, kd2 = p[P_KD + 0], p[P_KD + 1], p[P_KD + 2]
-        u0 = p[P_KP + 0] * rv0 + p[P_KI + 0] * rd0 + kd0 * a00
-        u1 = p[P_KP + 1] * rv1 + p[P_KI + 1] * rd1 + kd1 * a01
-        u2 = p[P_KP + 2] * rv2 + p[P_KI + 2] * rd2 + kd2 * a02
-        l0, l1, l2 = lw[0], lw[1], lw[2]
-        ok = False
-        r0, r1, r2, j00, j01, j02, j10, j11, j12, j20, j21, j22, smooth = _loop(l0, l1, l2, u0, u1, u2, p)
-        for _ in range(NEWTON_MAXIT):
-            i00 = j11 * j22 - j12 * j21
-            i01 = j02 * j21 - j01 * j22
-            i02 = j01 * j12 - j02 * j11
-            i10 = j12 * j20 - j10 * j22
-            i11 = j00 * j22 - j02 * j20
-            i12 = j02 * j10 - j00 * j12
-            i20 = j10 * j21 - j11 * j20
-            i21 = j01 * j20 - j00 * j21
-            i22 = j00 * j11 - j01 * j10
-            det = j00 * i00 + j01 * i10 + j02 * i20
-            d0 = (i00 * r0 + i01 * r1 + i02 * r2) / det
-            d1 = (i10 * r0 + i11 * r1 + i12 * r2) / det
-            d2 = (i20 * r0 + i21 * r1 + i22 * r2) / det
-            tol = 1e-10 * (1.0 + abs(l0) + abs(l1) + abs(l2))
-            dmax = max(abs(d0), abs(d1), abs(d2))
-            # Newton's error after this step is below kappa*dmax² (kappa = max c2/c1),
-            # so a small enough step is final without another residual evaluation
-            if dmax <= tol or (smooth and p[P_KAPPA] * dmax * dmax <= tol):
-                l0 -= d0
-                l1 -= d1
-                l2 -= d2
-                ok = True
-                break
-            # backtrack while the residual does not decrease (limits make it piecewise smooth)
-            norm = r0 * r0 + r1 * r1 + r2 * r2
-            alpha = 1.0
-            while True:
-                t0 = l0 - alpha * d0
-                t1 = l1 - alpha * d1
-                t2 = l2 - alpha * d2
-                r0, r1, r2, j00, j01, j02, j10, j11, j12, j20, j21, j22, smooth = _loop(t0, t1, t2, u0, u1, u2, p)
-                if r0 * r0 + r1 * r1 + r2 * r2 < norm or alpha < 1e-6:
-                    break
-                alpha *= 0.5
-            l0, l1, l2 = t0, t1, t2
-            if not (math.isfinite(l0) and math.isfinite(l1) and math.isfinite(l2)):
-                break
-        lw[0], lw[1], lw[2] = l0, l1, l2
-        f0 = _force(p, 0, l0)[0]
-        f1 = _force(p, 1, l1)[0]
-        f2 = _force(p, 2, l2)[0]
-    fs0 = fp0 + f0
-    fs1 = fp1 + f1
-    fs2 = fp2 + f2
-    # equations of motion: diag(M) q̈ = -Bᵀ Fs - [0, 0, 0, Ft]
-    dy[0] = zd
-    dy[1] = thd
-    dy[2] = phd
-    dy[3] = y[9]
-    dy[4] = y[10]
-    dy[5] = y[11]
-    dy[6] = -(p[P_G + 0] * fs0 + p[P_G + 3] * fs1 + p[P_G + 6] * fs2) * p[P_MINV + 0]
-    dy[7] = -(p[P_G + 1] * fs0 + p[P_G + 4] * fs1 + p[P_G + 7] * fs2) * p[P_MINV + 1]
-    dy[8] = -(p[P_G + 2] * fs0 + p[P_G + 5] * fs1 + p[P_G + 8] * fs2) * p[P_MINV + 2]
-    dy[9] = (fs0 - ft0) * p[P_MINV + 3]
-    dy[10] = (fs1 - ft1) * p[P_MINV + 4]
-    dy[11] = (fs2 - ft2) * p[P_MINV + 5]
-    if aux.shape[0] > 0:
-        for k in range(6):
-            aux[C_Q + k] = y[k]
-            aux[C_QD + k] = y[6 + k]
-            aux[C_QDD + k] = dy[6 + k]
-        aux[C_RD + 0] = rd0
-        aux[C_RD + 1] = rd1
-        aux[C_RD + 2] = rd2
-        aux[C_RV + 0] = rv0
-        aux[C_RV + 1] = rv1
-        aux[C_RV + 2] = rv2
-        aux[C_FS + 0] = fs0
-        aux[C_FS + 1] = fs1
-        aux[C_FS + 2] = fs2
-        aux[C_FT + 0] = ft0
-        aux[C_FT + 1] = ft1
-        aux[C_FT + 2] = ft2
-        aux[C_F + 0] = f0
-        aux[C_F + 1] = f1
-        aux[C_F + 2] = f2
-        aux[C_L + 0] = l0
-        aux[C_L + 1] = l1
-        aux[C_L + 2] = l2
-        aux[C_FLOW + 0] = p[P_QC + 0] * l0
-        aux[C_FLOW + 1] = p[P_QC + 1] * l1
-        aux[C_FLOW + 2] = p[P_QC + 2] * l2
-        for i in range(3):
-            aux[C_RA + i] = (p[P_G + 3 * i] * dy[6] + p[P_G + 3 * i + 1] * dy[7] + p[P_G + 3 * i + 2] * dy[8]) - dy[9 + i]
-    return ok
+# Workspace arrays (rows x G lanes, flat), in the tuple made by _workspace.
+W_S = 0      # 15: rd, rv, passive strut force, tyre force, PID command without the loop term
+W_R = 1      # 3: loop residual at the current valve displacement
+W_J = 2      # 9: its Jacobian, row-major
+W_SM = 3     # 1: 1 where the residual is smooth there (no limit active)
+W_T = 4      # 3: trial valve displacement
+W_D = 5      # 3: Newton step
+W_NORM = 6   # 1: squared residual at the current iterate
+W_ST = 7     # 1: Newton state
+W_R2 = 8     # 3: residual at the trial
+W_J2 = 9     # 9
+W_SM2 = 10   # 1
+W_NIT = 11   # 1: Newton steps taken
+W_FAIL = 12  # 1: 1 where the right-hand side failed
+W_TAKE = 13  # 1: 1 where the full step was taken
 
 
 @njit(cache=True, error_model="numpy")
-def _accumulate(aux, n_ch, t, w, sumsq, peak, itae):
-    """Add one sample of the first ``n_ch`` channels; returns False if any is not finite."""
-    wt = w * t
-    total = 0.0
-    for c in range(n_ch):
-        x = aux[c]
-        ax = abs(x)
-        sq = x * x
-        total += sq
-        sumsq[c] += sq
-        peak[c] = max(peak[c], ax)
-        itae[c] += wt * ax
-    return math.isfinite(total)
+def _workspace():
+    return (np.zeros(15 * G), np.zeros(3 * G), np.zeros(9 * G), np.zeros(G), np.zeros(3 * G),
+            np.zeros(3 * G), np.zeros(G), np.zeros(G), np.zeros(3 * G), np.zeros(9 * G),
+            np.zeros(G), np.zeros(G), np.zeros(G), np.zeros(G))
+
+
+@njit(cache=True, error_model="numpy")
+def _kinematics(P, Y, LATCH, S, m, unilateral):
+    """Strut travel and velocity, passive strut and tyre forces, PID command without the loop term."""
+    for j in range(m):
+        z, th, ph = Y[j], Y[G + j], Y[2 * G + j]
+        zd, thd, phd = Y[6 * G + j], Y[7 * G + j], Y[8 * G + j]
+        # strut kinematics rd = G q_body - q_gear
+        rd0 = P[(P_G + 0) * G + j] * z + P[(P_G + 1) * G + j] * th + P[(P_G + 2) * G + j] * ph - Y[3 * G + j]
+        rd1 = P[(P_G + 3) * G + j] * z + P[(P_G + 4) * G + j] * th + P[(P_G + 5) * G + j] * ph - Y[4 * G + j]
+        rd2 = P[(P_G + 6) * G + j] * z + P[(P_G + 7) * G + j] * th + P[(P_G + 8) * G + j] * ph - Y[5 * G + j]
+        rv0 = P[(P_G + 0) * G + j] * zd + P[(P_G + 1) * G + j] * thd + P[(P_G + 2) * G + j] * phd - Y[9 * G + j]
+        rv1 = P[(P_G + 3) * G + j] * zd + P[(P_G + 4) * G + j] * thd + P[(P_G + 5) * G + j] * phd - Y[10 * G + j]
+        rv2 = P[(P_G + 6) * G + j] * zd + P[(P_G + 7) * G + j] * thd + P[(P_G + 8) * G + j] * phd - Y[11 * G + j]
+        fp0 = P[(P_KS + 0) * G + j] * rd0 + P[(P_CS + 0) * G + j] * rv0
+        fp1 = P[(P_KS + 1) * G + j] * rd1 + P[(P_CS + 1) * G + j] * rv1
+        fp2 = P[(P_KS + 2) * G + j] * rd2 + P[(P_CS + 2) * G + j] * rv2
+        c0 = Y[3 * G + j] - P[(P_GAP + 0) * G + j]
+        c1 = Y[4 * G + j] - P[(P_GAP + 1) * G + j]
+        c2 = Y[5 * G + j] - P[(P_GAP + 2) * G + j]
+        if unilateral:
+            # before a tyre has met the runway it only pushes
+            c0 = max(c0, 0.0) if LATCH[j] == 0.0 else c0
+            c1 = max(c1, 0.0) if LATCH[G + j] == 0.0 else c1
+            c2 = max(c2, 0.0) if LATCH[2 * G + j] == 0.0 else c2
+        ft0 = P[(P_KT + 0) * G + j] * c0
+        ft1 = P[(P_KT + 1) * G + j] * c1
+        ft2 = P[(P_KT + 2) * G + j] * c2
+        # a0: relative acceleration with the passive forces only, a0 = -A fp + ft / m
+        a00 = -(P[(P_A + 0) * G + j] * fp0 + P[(P_A + 1) * G + j] * fp1 + P[(P_A + 2) * G + j] * fp2) + ft0 * P[(P_MINV + 3) * G + j]
+        a01 = -(P[(P_A + 3) * G + j] * fp0 + P[(P_A + 4) * G + j] * fp1 + P[(P_A + 5) * G + j] * fp2) + ft1 * P[(P_MINV + 4) * G + j]
+        a02 = -(P[(P_A + 6) * G + j] * fp0 + P[(P_A + 7) * G + j] * fp1 + P[(P_A + 8) * G + j] * fp2) + ft2 * P[(P_MINV + 5) * G + j]
+        S[j], S[G + j], S[2 * G + j] = rd0, rd1, rd2
+        S[3 * G + j], S[4 * G + j], S[5 * G + j] = rv0, rv1, rv2
+        S[6 * G + j], S[7 * G + j], S[8 * G + j] = fp0, fp1, fp2
+        S[9 * G + j], S[10 * G + j], S[11 * G + j] = ft0, ft1, ft2
+        S[12 * G + j] = P[(P_KP + 0) * G + j] * rv0 + P[(P_KI + 0) * G + j] * rd0 + P[(P_KD + 0) * G + j] * a00
+        S[13 * G + j] = P[(P_KP + 1) * G + j] * rv1 + P[(P_KI + 1) * G + j] * rd1 + P[(P_KD + 1) * G + j] * a01
+        S[14 * G + j] = P[(P_KP + 2) * G + j] * rv2 + P[(P_KI + 2) * G + j] * rd2 + P[(P_KD + 2) * G + j] * a02
+
+
+@njit(cache=True, error_model="numpy")
+def _residual(P, S, L, R, J, SM, m):
+    """Residual ``R(l) = l - sat(u - kd A f(l))`` of the algebraic loop at ``L``, and its Jacobian.
+
+    ``f = c1 l + c2 l|l|`` is held at the force limit (slope 0 there); a command
+    beyond the valve limit does not depend on ``l``. Written without calls or
+    branches so that the loop over lanes compiles to SIMD code.
+    """
+    for j in range(m):
+        l0, l1, l2 = L[j], L[G + j], L[2 * G + j]
+        c1, c2, lim = P[(P_C1 + 0) * G + j], P[(P_C2 + 0) * G + j], P[(P_FMAX + 0) * G + j]
+        g0 = c1 * l0 + c2 * l0 * abs(l0)
+        s0 = 0.0 if abs(g0) >= lim else c1 + 2.0 * c2 * abs(l0)
+        g0 = lim if g0 > lim else (-lim if g0 < -lim else g0)
+        c1, c2, lim = P[(P_C1 + 1) * G + j], P[(P_C2 + 1) * G + j], P[(P_FMAX + 1) * G + j]
+        g1 = c1 * l1 + c2 * l1 * abs(l1)
+        s1 = 0.0 if abs(g1) >= lim else c1 + 2.0 * c2 * abs(l1)
+        g1 = lim if g1 > lim else (-lim if g1 < -lim else g1)
+        c1, c2, lim = P[(P_C1 + 2) * G + j], P[(P_C2 + 2) * G + j], P[(P_FMAX + 2) * G + j]
+        g2 = c1 * l2 + c2 * l2 * abs(l2)
+        s2 = 0.0 if abs(g2) >= lim else c1 + 2.0 * c2 * abs(l2)
+        g2 = lim if g2 > lim else (-lim if g2 < -lim else g2)
+        kd0, kd1, kd2 = P[(P_KD + 0) * G + j], P[(P_KD + 1) * G + j], P[(P_KD + 2) * G + j]
+        v0 = S[12 * G + j] - kd0 * (P[(P_A + 0) * G + j] * g0 + P[(P_A + 1) * G + j] * g1 + P[(P_A + 2) * G + j] * g2)
+        v1 = S[13 * G + j] - kd1 * (P[(P_A + 3) * G + j] * g0 + P[(P_A + 4) * G + j] * g1 + P[(P_A + 5) * G + j] * g2)
+        v2 = S[14 * G + j] - kd2 * (P[(P_A + 6) * G + j] * g0 + P[(P_A + 7) * G + j] * g1 + P[(P_A + 8) * G + j] * g2)
+        # rows whose command is limited do not depend on l
+        lim = P[(P_LMAX + 0) * G + j]
+        o0 = abs(v0) > lim
+        v0 = lim if v0 > lim else (-lim if v0 < -lim else v0)
+        lim = P[(P_LMAX + 1) * G + j]
+        o1 = abs(v1) > lim
+        v1 = lim if v1 > lim else (-lim if v1 < -lim else v1)
+        lim = P[(P_LMAX + 2) * G + j]
+        o2 = abs(v2) > lim
+        v2 = lim if v2 > lim else (-lim if v2 < -lim else v2)
+        kd0 = 0.0 if o0 else kd0
+        kd1 = 0.0 if o1 else kd1
+        kd2 = 0.0 if o2 else kd2
+        SM[j] = 1.0 if ((s0 > 0.0) & (s1 > 0.0) & (s2 > 0.0) & (not (o0 | o1 | o2))) else 0.0
+        R[j], R[G + j], R[2 * G + j] = l0 - v0, l1 - v1, l2 - v2
+        J[j] = 1.0 + kd0 * P[(P_A + 0) * G + j] * s0
+        J[G + j] = kd0 * P[(P_A + 1) * G + j] * s1
+        J[2 * G + j] = kd0 * P[(P_A + 2) * G + j] * s2
+        J[3 * G + j] = kd1 * P[(P_A + 3) * G + j] * s0
+        J[4 * G + j] = 1.0 + kd1 * P[(P_A + 4) * G + j] * s1
+        J[5 * G + j] = kd1 * P[(P_A + 5) * G + j] * s2
+        J[6 * G + j] = kd2 * P[(P_A + 6) * G + j] * s0
+        J[7 * G + j] = kd2 * P[(P_A + 7) * G + j] * s1
+        J[8 * G + j] = 1.0 + kd2 * P[(P_A + 8) * G + j] * s2
+
+
+@njit(cache=True, error_model="numpy")
+def _newton_step(P, L, R, J, SM, T, D, NORM, ST, m):
+    """Newton step ``D`` and trial ``T = L - D`` of every lane; returns how many still search.
+
+    A searching lane whose step is within the tolerance takes it and has
+    CONVERGED: Newton's error after the step is below ``kappa*|D|²``
+    (kappa = max c2/c1), so a small enough step is final without another
+    residual evaluation.
+    """
+    searching = 0
+    for j in range(m):
+        j00, j01, j02 = J[j], J[G + j], J[2 * G + j]
+        j10, j11, j12 = J[3 * G + j], J[4 * G + j], J[5 * G + j]
+        j20, j21, j22 = J[6 * G + j], J[7 * G + j], J[8 * G + j]
+        r0, r1, r2 = R[j], R[G + j], R[2 * G + j]
+        l0, l1, l2 = L[j], L[G + j], L[2 * G + j]
+        i00 = j11 * j22 - j12 * j21
+        i01 = j02 * j21 - j01 * j22
+        i02 = j01 * j12 - j02 * j11
+        i10 = j12 * j20 - j10 * j22
+        i11 = j00 * j22 - j02 * j20
+        i12 = j02 * j10 - j00 * j12
+        i20 = j10 * j21 - j11 * j20
+        i21 = j01 * j20 - j00 * j21
+        i22 = j00 * j11 - j01 * j10
+        det = j00 * i00 + j01 * i10 + j02 * i20
+        d0 = (i00 * r0 + i01 * r1 + i02 * r2) / det
+        d1 = (i10 * r0 + i11 * r1 + i12 * r2) / det
+        d2 = (i20 * r0 + i21 * r1 + i22 * r2) / det
+        tol = 1e-10 * (1.0 + abs(l0) + abs(l1) + abs(l2))
+        dmax = max(abs(d0), abs(d1), abs(d2))
+        done = (dmax <= tol) | ((SM[j] > 0.0) & (P[P_KAPPA * G + j] * dmax * dmax <= tol))
+        open_ = ST[j] == SEARCHING
+        take = open_ & done
+        t0, t1, t2 = l0 - d0, l1 - d1, l2 - d2
+        T[j], T[G + j], T[2 * G + j] = t0, t1, t2
+        D[j], D[G + j], D[2 * G + j] = d0, d1, d2
+        NORM[j] = r0 * r0 + r1 * r1 + r2 * r2
+        L[j] = t0 if take else l0
+        L[G + j] = t1 if take else l1
+        L[2 * G + j] = t2 if take else l2
+        ST[j] = CONVERGED if take else ST[j]
+        searching += 1 if (open_ & (not done)) else 0
+    return searching
+
+
+@njit(cache=True, error_model="numpy")
+def _accept(L, T, R, J, SM, R2, J2, SM2, NORM, ST, NIT, TAKE, m):
+    """Take the full step of every searching lane whose residual it reduces; the others BACKTRACK."""
+    for j in range(m):
+        open_ = ST[j] == SEARCHING
+        q0, q1, q2 = R2[j], R2[G + j], R2[2 * G + j]
+        better = q0 * q0 + q1 * q1 + q2 * q2 < NORM[j]
+        take = open_ & better
+        finite = math.isfinite(T[j]) & math.isfinite(T[G + j]) & math.isfinite(T[2 * G + j])
+        state = (SEARCHING if finite else FAILED) if better else BACKTRACK
+        ST[j] = state if open_ else ST[j]
+        NIT[j] += 1.0 if take else 0.0
+        SM[j] = SM2[j] if take else SM[j]
+        TAKE[j] = 1.0 if take else 0.0
+    for k in range(3):
+        for j in range(m):
+            L[k * G + j] = T[k * G + j] if TAKE[j] > 0.0 else L[k * G + j]
+            R[k * G + j] = R2[k * G + j] if TAKE[j] > 0.0 else R[k * G + j]
+    for k in range(9):
+        for j in range(m):
+            J[k * G + j] = J2[k * G + j] if TAKE[j] > 0.0 else J[k * G + j]
+
+
+@njit(cache=True, error_model="numpy")
+def _newton_lane(P, LW, W, j, maxit):
+    """Finish lane ``j``'s Newton iteration on its own, with backtracking; True if it converged.
+
+    It restarts from the lane's last accepted iterate: that repeats the step the
+    lockstep passes computed, then goes on as a one-design solver would, so the
+    result does not depend on the other lanes. (``A[j:]`` is lane ``j`` as lane 0.)
+    """
+    P, L = P[j:], LW[j:]
+    S, R, J, SM, T, D, NORM, ST = W[W_S][j:], W[W_R][j:], W[W_J][j:], W[W_SM][j:], W[W_T][j:], W[W_D][j:], W[W_NORM][j:], W[W_ST][j:]
+    R2, J2, SM2 = W[W_R2][j:], W[W_J2][j:], W[W_SM2][j:]
+    _residual(P, S, L, R, J, SM, 1)
+    for _ in range(maxit):
+        ST[0] = SEARCHING
+        _newton_step(P, L, R, J, SM, T, D, NORM, ST, 1)
+        if ST[0] == CONVERGED:
+            return True
+        # backtrack while the residual does not decrease (limits make it piecewise smooth)
+        alpha = 1.0
+        while True:
+            for k in range(3):
+                T[k * G] = L[k * G] - alpha * D[k * G]
+            _residual(P, S, T, R2, J2, SM2, 1)
+            if R2[0] * R2[0] + R2[G] * R2[G] + R2[2 * G] * R2[2 * G] < NORM[0] or alpha < 1e-6:
+                break
+            alpha *= 0.5
+        for k in range(3):
+            L[k * G] = T[k * G]
+            R[k * G] = R2[k * G]
+        for k in range(9):
+            J[k * G] = J2[k * G]
+        SM[0] = SM2[0]
+        if not (math.isfinite(L[0]) and math.isfinite(L[G]) and math.isfinite(L[2 * G])):
+            break
+    return False
+
+
+@njit(cache=True, error_model="numpy")
+def _forces(P, S, LW, Y, DY, AUX, m, active, with_aux):
+    """``DY`` from the actuator forces at the solved valve displacements; with ``with_aux`` also the forces in ``AUX``."""
+    for j in range(m):
+        l0 = 0.0
+        l1 = 0.0
+        l2 = 0.0
+        f0 = 0.0
+        f1 = 0.0
+        f2 = 0.0
+        if active:
+            l0, l1, l2 = LW[j], LW[G + j], LW[2 * G + j]
+            lim = P[(P_FMAX + 0) * G + j]
+            f0 = P[(P_C1 + 0) * G + j] * l0 + P[(P_C2 + 0) * G + j] * l0 * abs(l0)
+            f0 = lim if f0 > lim else (-lim if f0 < -lim else f0)
+            lim = P[(P_FMAX + 1) * G + j]
+            f1 = P[(P_C1 + 1) * G + j] * l1 + P[(P_C2 + 1) * G + j] * l1 * abs(l1)
+            f1 = lim if f1 > lim else (-lim if f1 < -lim else f1)
+            lim = P[(P_FMAX + 2) * G + j]
+            f2 = P[(P_C1 + 2) * G + j] * l2 + P[(P_C2 + 2) * G + j] * l2 * abs(l2)
+            f2 = lim if f2 > lim else (-lim if f2 < -lim else f2)
+        fs0 = S[6 * G + j] + f0
+        fs1 = S[7 * G + j] + f1
+        fs2 = S[8 * G + j] + f2
+        # equations of motion: diag(M) q̈ = -Bᵀ Fs - [0, 0, 0, Ft]
+        DY[j] = Y[6 * G + j]
+        DY[G + j] = Y[7 * G + j]
+        DY[2 * G + j] = Y[8 * G + j]
+        DY[3 * G + j] = Y[9 * G + j]
+        DY[4 * G + j] = Y[10 * G + j]
+        DY[5 * G + j] = Y[11 * G + j]
+        DY[6 * G + j] = -(P[(P_G + 0) * G + j] * fs0 + P[(P_G + 3) * G + j] * fs1 + P[(P_G + 6) * G + j] * fs2) * P[(P_MINV + 0) * G + j]
+        DY[7 * G + j] = -(P[(P_G + 1) * G + j] * fs0 + P[(P_G + 4) * G + j] * fs1 + P[(P_G + 7) * G + j] * fs2) * P[(P_MINV + 1) * G + j]
+        DY[8 * G + j] = -(P[(P_G + 2) * G + j] * fs0 + P[(P_G + 5) * G + j] * fs1 + P[(P_G + 8) * G + j] * fs2) * P[(P_MINV + 2) * G + j]
+        DY[9 * G + j] = (fs0 - S[9 * G + j]) * P[(P_MINV + 3) * G + j]
+        DY[10 * G + j] = (fs1 - S[10 * G + j]) * P[(P_MINV + 4) * G + j]
+        DY[11 * G + j] = (fs2 - S[11 * G + j]) * P[(P_MINV + 5) * G + j]
+        if with_aux:
+            AUX[(C_FS + 0) * G + j] = fs0
+            AUX[(C_FS + 1) * G + j] = fs1
+            AUX[(C_FS + 2) * G + j] = fs2
+            AUX[(C_F + 0) * G + j] = f0
+            AUX[(C_F + 1) * G + j] = f1
+            AUX[(C_F + 2) * G + j] = f2
+            AUX[(C_L + 0) * G + j] = l0
+            AUX[(C_L + 1) * G + j] = l1
+            AUX[(C_L + 2) * G + j] = l2
+
+
+@njit(cache=True, error_model="numpy")
+def _channels(P, Y, S, DY, AUX, m):
+    """The other channels of ``AUX``: coordinates and their rates, strut travel, rates and forces, flow."""
+    for k in range(6):
+        for j in range(m):
+            AUX[(C_Q + k) * G + j] = Y[k * G + j]
+            AUX[(C_QD + k) * G + j] = Y[(6 + k) * G + j]
+            AUX[(C_QDD + k) * G + j] = DY[(6 + k) * G + j]
+    for i in range(3):
+        for j in range(m):
+            AUX[(C_RD + i) * G + j] = S[i * G + j]
+            AUX[(C_RV + i) * G + j] = S[(3 + i) * G + j]
+            AUX[(C_FT + i) * G + j] = S[(9 + i) * G + j]
+            AUX[(C_RA + i) * G + j] = ((P[(P_G + 3 * i) * G + j] * DY[6 * G + j] + P[(P_G + 3 * i + 1) * G + j] * DY[7 * G + j]
+                                        + P[(P_G + 3 * i + 2) * G + j] * DY[8 * G + j]) - DY[(9 + i) * G + j])
+            AUX[(C_FLOW + i) * G + j] = P[(P_QC + i) * G + j] * AUX[(C_L + i) * G + j]
+
+
+@njit(cache=True, error_model="numpy")
+def _rhs(P, Y, LW, LATCH, DY, AUX, W, m, active, unilateral, with_aux):
+    """Right-hand side of the first ``m`` lanes at states ``Y``: fills ``DY`` (12 rows) and, with ``with_aux``, ``AUX``.
+
+    ``LW`` (3 rows) holds the warm-start valve displacements and receives the
+    solution. ``LATCH`` (3 rows) is 1 for a tyre that has met the runway
+    (sequential touchdown). Returns how many lanes' algebraic loop failed to
+    converge; they are marked 1 in ``W[W_FAIL]``.
+    """
+    S, FAIL = W[W_S], W[W_FAIL]
+    _kinematics(P, Y, LATCH, S, m, unilateral)
+    failed = 0
+    if active:
+        R, J, SM, T, D, NORM, ST = W[W_R], W[W_J], W[W_SM], W[W_T], W[W_D], W[W_NORM], W[W_ST]
+        R2, J2, SM2, NIT = W[W_R2], W[W_J2], W[W_SM2], W[W_NIT]
+        for j in range(m):
+            ST[j] = SEARCHING
+            NIT[j] = 0.0
+        _residual(P, S, LW, R, J, SM, m)
+        searching = _newton_step(P, LW, R, J, SM, T, D, NORM, ST, m)
+        for _ in range(NEWTON_PASSES):
+            if searching == 0:
+                break
+            _residual(P, S, T, R2, J2, SM2, m)
+            _accept(LW, T, R, J, SM, R2, J2, SM2, NORM, ST, NIT, W[W_TAKE], m)
+            searching = _newton_step(P, LW, R, J, SM, T, D, NORM, ST, m)
+        for j in range(m):
+            st = ST[j]
+            if st == SEARCHING or st == BACKTRACK:
+                ok = _newton_lane(P, LW, W, j, NEWTON_MAXIT - int(NIT[j]))
+                st = CONVERGED if ok else FAILED
+            FAIL[j] = 1.0 if st == FAILED else 0.0
+            failed += 1 if st == FAILED else 0
+    _forces(P, S, LW, Y, DY, AUX, m, active, with_aux)
+    if with_aux:
+        _channels(P, Y, S, DY, AUX, m)
+    return failed
 
 
 @njit(cache=True, error_model="numpy")
@@ -301,111 +447,237 @@ def _partial_cost(w, n_ch, n_samples, sumsq, peak, itae):
     return total
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def _linear_step(y, p, yt):
-    """``y <- Φ y`` with ``Φ`` at ``p[P_PHI:]`` (row-major); sums in pairs for a shorter dependency chain."""
-    y0, y1, y2, y3, y4, y5 = y[0], y[1], y[2], y[3], y[4], y[5]
-    y6, y7, y8, y9, y10, y11 = y[6], y[7], y[8], y[9], y[10], y[11]
+@njit(cache=True, error_model="numpy")
+def _accumulate(AUX, n_ch, t, w, SUMSQ, PEAK, ITAE, TOT, m):
+    """Add one sample of the first ``n_ch`` channels; returns how many lanes are not finite (``TOT`` not finite)."""
+    wt = w * t
+    for j in range(m):
+        TOT[j] = 0.0
+    for c in range(n_ch):
+        for j in range(m):
+            x = AUX[c * G + j]
+            ax = abs(x)
+            sq = x * x
+            TOT[j] += sq
+            SUMSQ[c * G + j] += sq
+            PEAK[c * G + j] = max(PEAK[c * G + j], ax)
+            ITAE[c * G + j] += wt * ax
+    bad = 0
+    for j in range(m):
+        bad += 0 if math.isfinite(TOT[j]) else 1
+    return bad
+
+
+@njit(cache=True, error_model="numpy")
+def _linear_step(P, Y, YT, m):
+    """``y <- Φ y`` with ``Φ`` at ``P[P_PHI:]`` (row-major); sums in pairs for a shorter dependency chain."""
     for r in range(12):
         b = P_PHI + 12 * r
-        yt[r] = (((p[b] * y0 + p[b + 1] * y1 + p[b + 2] * y2) + (p[b + 3] * y3 + p[b + 4] * y4 + p[b + 5] * y5))
-                 + ((p[b + 6] * y6 + p[b + 7] * y7 + p[b + 8] * y8) + (p[b + 9] * y9 + p[b + 10] * y10 + p[b + 11] * y11)))
+        for j in range(m):
+            YT[r * G + j] = (((P[b * G + j] * Y[j] + P[(b + 1) * G + j] * Y[G + j] + P[(b + 2) * G + j] * Y[2 * G + j])
+                         + (P[(b + 3) * G + j] * Y[3 * G + j] + P[(b + 4) * G + j] * Y[4 * G + j] + P[(b + 5) * G + j] * Y[5 * G + j]))
+                        + ((P[(b + 6) * G + j] * Y[6 * G + j] + P[(b + 7) * G + j] * Y[7 * G + j] + P[(b + 8) * G + j] * Y[8 * G + j])
+                           + (P[(b + 9) * G + j] * Y[9 * G + j] + P[(b + 10) * G + j] * Y[10 * G + j] + P[(b + 11) * G + j] * Y[11 * G + j])))
     for r in range(12):
-        y[r] = yt[r]
+        for j in range(m):
+            Y[r * G + j] = YT[r * G + j]
 
 
 @njit(cache=True, error_model="numpy")
-def _check(y):
+def _stage(Y, K, H, c, YT, m):
+    """``YT = Y + (c h) K`` per lane."""
     for k in range(12):
-        if not math.isfinite(y[k]):
-            return STATUS_NONFINITE
-    if abs(y[0]) > BOUND_DISP or abs(y[3]) > BOUND_DISP or abs(y[4]) > BOUND_DISP or abs(y[5]) > BOUND_DISP:
-        return STATUS_BOUND
-    if abs(y[1]) > BOUND_ANGLE or abs(y[2]) > BOUND_ANGLE:
-        return STATUS_BOUND
-    return STATUS_OK
+        for j in range(m):
+            YT[k * G + j] = Y[k * G + j] + c * H[j] * K[k * G + j]
 
 
 @njit(cache=True, error_model="numpy")
-def _run_one(p, y0, nsub, n_samples, dt_sample, record_every, cost_w, bound, sumsq, peak, itae, rec):
-    """Integrate one touchdown; returns (status, index of the last good sample).
+def _rk4_update(Y, K1, K2, K3, K4, H, m):
+    for k in range(12):
+        for j in range(m):
+            Y[k * G + j] += H[j] / 6.0 * (K1[k * G + j] + 2.0 * (K2[k * G + j] + K3[k * G + j]) + K4[k * G + j])
 
-    Every ``CHECK_EVERY`` samples, a row with a finite ``bound`` stops (``STATUS_STOPPED``)
-    once ``_partial_cost(cost_w, ...)`` exceeds it.
+
+@njit(cache=True, error_model="numpy")
+def _check(Y, LST, LLAST, s, m):
+    """Mark lanes whose state is not finite or beyond a physical bound; returns how many lanes ended."""
+    ended = 0
+    for j in range(m):
+        finite = True
+        for k in range(12):
+            finite = finite & math.isfinite(Y[k * G + j])
+        far = ((abs(Y[j]) > BOUND_DISP) | (abs(Y[3 * G + j]) > BOUND_DISP) | (abs(Y[4 * G + j]) > BOUND_DISP)
+               | (abs(Y[5 * G + j]) > BOUND_DISP) | (abs(Y[G + j]) > BOUND_ANGLE) | (abs(Y[2 * G + j]) > BOUND_ANGLE))
+        st = STATUS_NONFINITE if not finite else (STATUS_BOUND if far else ALIVE)
+        if LST[j] == ALIVE and st != ALIVE:
+            LST[j] = st
+            LLAST[j] = s
+        ended += 0 if LST[j] == ALIVE else 1
+    return ended
+
+
+@njit(cache=True, error_model="numpy")
+def _mark(FLAG, LST, LLAST, status, s, m):
+    """Give ``status`` at sample ``s`` to the live lanes flagged in ``FLAG``."""
+    for j in range(m):
+        if FLAG[j] != 0.0 and LST[j] == ALIVE:
+            LST[j] = status
+            LLAST[j] = s
+
+
+@njit(cache=True, error_model="numpy")
+def _retire(lanes, IDX, LST, LLAST, m, sumsq, peak, itae, status, last):
+    """Write out the lanes that ended and close the gaps (order kept); returns the number of live lanes."""
+    P, Y, LW, LATCH, K1, AUX, SUMSQ, PEAK, ITAE, H, NS = lanes
+    k = 0
+    for j in range(m):
+        i = IDX[j]
+        if LST[j] != ALIVE:
+            status[i] = LST[j]
+            last[i] = LLAST[j]
+            for c in range(N_CH):
+                sumsq[i, c] = SUMSQ[c * G + j]
+                peak[i, c] = PEAK[c * G + j]
+                itae[i, c] = ITAE[c * G + j]
+            continue
+        if k != j:
+            for A in (P, Y, LW, LATCH, K1, AUX, SUMSQ, PEAK, ITAE, H, NS):
+                for r in range(A.shape[0] // G):
+                    A[r * G + k] = A[r * G + j]
+            IDX[k] = i
+            LST[k] = ALIVE
+            LLAST[k] = LLAST[j]
+        k += 1
+    return k
+
+
+@njit(cache=True, error_model="numpy")
+def _run_group(rows, params, y0, nsub, n_samples, dt_sample, record_every, cost_w, bound,
+               sumsq, peak, itae, status, last, rec, buffers):
+    """Integrate the designs ``rows`` (at most GROUP, all of one kind, sorted by ``nsub`` largest first) in lockstep.
+
+    In substep ``k`` of a sample only the lanes with more than ``k`` substeps
+    move: a prefix of the lanes, since they are sorted. A design that ends
+    (diverged, or stopped by its bound) is written out and its lane closed, so
+    the others carry on undisturbed.
     """
-    y = y0.copy()
-    yt = np.empty(12)
-    k1 = np.empty(12)
-    k2 = np.empty(12)
-    k3 = np.empty(12)
-    k4 = np.empty(12)
-    aux = np.empty(N_CH)
-    noaux = np.empty(0)
-    lw = np.zeros(3)
-    latch = np.zeros(3)
-    h = dt_sample / nsub
-    n_ch = N_CH_ACTIVE if p[P_ACTIVE] > 0.0 else N_CH_PASSIVE
-    exact = p[P_EXACT] > 0.0
-    unilateral = p[P_UNILATERAL] > 0.0
-    steps = 0 if exact else nsub  # RK4 steps per sample
-    for c in range(N_CH):
-        sumsq[c] = 0.0
-        peak[c] = 0.0
-        itae[c] = 0.0
+    lanes, YT, K2, K3, K4, TOT, IDX, LST, LLAST, W = buffers
+    P, Y, LW, LATCH, K1, AUX, SUMSQ, PEAK, ITAE, H, NS = lanes
+    m = rows.shape[0]
+    for j in range(m):
+        i = rows[j]
+        for r in range(N_PARAM):
+            P[r * G + j] = params[i, r]
+        for k in range(12):
+            Y[k * G + j] = y0[i, k]
+        for k in range(3):
+            LW[k * G + j] = 0.0
+            LATCH[k * G + j] = 0.0
+        for c in range(N_CH):
+            SUMSQ[c * G + j] = 0.0
+            PEAK[c * G + j] = 0.0
+            ITAE[c * G + j] = 0.0
+        NS[j] = nsub[i]
+        H[j] = dt_sample / nsub[i]
+        IDX[j] = i
+        LST[j] = ALIVE
+        LLAST[j] = 0
+    first = rows[0]
+    exact = params[first, P_EXACT] > 0.0
+    active = params[first, P_ACTIVE] > 0.0
+    unilateral = params[first, P_UNILATERAL] > 0.0
+    n_ch = N_CH_ACTIVE if active else N_CH_PASSIVE
+    stoppable = False
+    for j in range(m):
+        stoppable = stoppable or bound[rows[j]] < math.inf
+    FAIL = W[W_FAIL]
     for s in range(n_samples + 1):
         t = s * dt_sample
         # first RK stage of this sample doubles as the channel evaluation
-        if not _rhs(y, p, lw, latch, k1, aux):
-            return STATUS_LOOP, s
+        if _rhs(P, Y, LW, LATCH, K1, AUX, W, m, active, unilateral, True) > 0:
+            _mark(FAIL, LST, LLAST, STATUS_LOOP, s, m)
+            m = _retire(lanes, IDX, LST, LLAST, m, sumsq, peak, itae, status, last)
         w = dt_sample if 0 < s < n_samples else 0.5 * dt_sample
-        if not _accumulate(aux, n_ch, t, w, sumsq, peak, itae):
-            return STATUS_NONFINITE, s
+        if m > 0 and _accumulate(AUX, n_ch, t, w, SUMSQ, PEAK, ITAE, TOT, m) > 0:
+            for j in range(m):
+                TOT[j] = 0.0 if math.isfinite(TOT[j]) else 1.0
+            _mark(TOT, LST, LLAST, STATUS_NONFINITE, s, m)
+            m = _retire(lanes, IDX, LST, LLAST, m, sumsq, peak, itae, status, last)
+        if m == 0:
+            return
         if record_every > 0 and s % record_every == 0:
-            j = s // record_every
-            for c in range(N_CH):
-                rec[c, j] = aux[c]
+            jr = s // record_every
+            for j in range(m):
+                for c in range(N_CH):
+                    rec[IDX[j], c, jr] = AUX[c * G + j]
         if s == n_samples:
             break
-        if (s % CHECK_EVERY == 0 and bound < math.inf and s > 0
-                and _partial_cost(cost_w, n_ch, n_samples, sumsq, peak, itae) > bound):
-            return STATUS_STOPPED, s
+        if stoppable and s % CHECK_EVERY == 0 and s > 0:
+            stopped = 0
+            for j in range(m):
+                i = IDX[j]
+                if (bound[i] < math.inf
+                        and _partial_cost(cost_w[i], n_ch, n_samples, SUMSQ[j::G], PEAK[j::G], ITAE[j::G]) > bound[i]):
+                    LST[j] = STATUS_STOPPED
+                    LLAST[j] = s
+                    stopped += 1
+            if stopped > 0:
+                m = _retire(lanes, IDX, LST, LLAST, m, sumsq, peak, itae, status, last)
+                if m == 0:
+                    return
         if exact:
-            _linear_step(y, p, yt)
-        for sub in range(steps):
-            if sub > 0:
-                if not _rhs(y, p, lw, latch, k1, noaux):
-                    return STATUS_LOOP, s
-            for k in range(12):
-                yt[k] = y[k] + 0.5 * h * k1[k]
-            if not _rhs(yt, p, lw, latch, k2, noaux):
-                return STATUS_LOOP, s
-            for k in range(12):
-                yt[k] = y[k] + 0.5 * h * k2[k]
-            if not _rhs(yt, p, lw, latch, k3, noaux):
-                return STATUS_LOOP, s
-            for k in range(12):
-                yt[k] = y[k] + h * k3[k]
-            if not _rhs(yt, p, lw, latch, k4, noaux):
-                return STATUS_LOOP, s
-            for k in range(12):
-                y[k] += h / 6.0 * (k1[k] + 2.0 * (k2[k] + k3[k]) + k4[k])
-            if unilateral:
-                for i in range(3):
-                    if y[3 + i] >= p[P_GAP + i]:
-                        latch[i] = 1.0
-        st = _check(y)
-        if st != STATUS_OK:
-            return st, s
-    return STATUS_OK, n_samples
+            _linear_step(P, Y, YT, m)
+        else:
+            ms = m
+            for sub in range(int(NS[0])):
+                while ms > 0 and NS[ms - 1] <= sub:
+                    ms -= 1
+                if sub > 0 and _rhs(P, Y, LW, LATCH, K1, AUX, W, ms, active, unilateral, False) > 0:
+                    _mark(FAIL, LST, LLAST, STATUS_LOOP, s, ms)
+                _stage(Y, K1, H, 0.5, YT, ms)
+                if _rhs(P, YT, LW, LATCH, K2, AUX, W, ms, active, unilateral, False) > 0:
+                    _mark(FAIL, LST, LLAST, STATUS_LOOP, s, ms)
+                _stage(Y, K2, H, 0.5, YT, ms)
+                if _rhs(P, YT, LW, LATCH, K3, AUX, W, ms, active, unilateral, False) > 0:
+                    _mark(FAIL, LST, LLAST, STATUS_LOOP, s, ms)
+                _stage(Y, K3, H, 1.0, YT, ms)
+                if _rhs(P, YT, LW, LATCH, K4, AUX, W, ms, active, unilateral, False) > 0:
+                    _mark(FAIL, LST, LLAST, STATUS_LOOP, s, ms)
+                _rk4_update(Y, K1, K2, K3, K4, H, ms)
+                if unilateral:
+                    for i in range(3):
+                        for j in range(ms):
+                            LATCH[i * G + j] = 1.0 if Y[(3 + i) * G + j] >= P[(P_GAP + i) * G + j] else LATCH[i * G + j]
+        if _check(Y, LST, LLAST, s, m) > 0:
+            m = _retire(lanes, IDX, LST, LLAST, m, sumsq, peak, itae, status, last)
+            if m == 0:
+                return
+    for j in range(m):
+        LST[j] = STATUS_OK
+        LLAST[j] = n_samples
+    _retire(lanes, IDX, LST, LLAST, m, sumsq, peak, itae, status, last)
+
+
+@njit(cache=True, error_model="numpy")
+def _buffers():
+    """One thread's lane arrays (all flat, row stride G)."""
+    lanes = (np.zeros(N_PARAM * G), np.zeros(12 * G), np.zeros(3 * G), np.zeros(3 * G), np.zeros(12 * G),
+             np.zeros(N_CH * G), np.zeros(N_CH * G), np.zeros(N_CH * G), np.zeros(N_CH * G), np.zeros(G), np.zeros(G))
+    index = np.zeros(G, dtype=np.int64)
+    state = np.zeros(G, dtype=np.int64)
+    ended = np.zeros(G, dtype=np.int64)
+    return (lanes, np.zeros(12 * G), np.zeros(12 * G), np.zeros(12 * G), np.zeros(12 * G), np.zeros(G),
+            index, state, ended, _workspace())
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def simulate_batch(order, params, y0, nsub, n_samples, dt_sample, record_every, cost_w, bound,
-                   sumsq, peak, itae, status, last, rec):
-    """Integrate every row of ``params``/``y0`` (rows with ``nsub <= 0`` are skipped).
+def simulate_batch(order, group_start, thread_start, params, y0, nsub, n_samples, dt_sample, record_every,
+                   cost_w, bound, sumsq, peak, itae, status, last, rec):
+    """Integrate the rows of ``params``/``y0`` listed in ``order``, group by group.
 
-    The threads split ``order`` (a permutation of the rows) into contiguous chunks,
-    so the caller can deal costly and cheap rows out evenly without moving data.
+    ``order[group_start[g]:group_start[g + 1]]`` are the rows of group ``g`` (at
+    most GROUP, of one kind, sorted by ``nsub`` largest first); thread ``t`` runs
+    groups ``thread_start[t]`` to ``thread_start[t + 1]``.
 
     ``cost_w`` (n_batch, 3, N_CH) weighs the ITAE, peak and RMS of every channel and
     ``bound`` (n_batch,) is the cost above which a row may stop early (``inf``: never).
@@ -414,11 +686,8 @@ def simulate_batch(order, params, y0, nsub, n_samples, dt_sample, record_every, 
     sample grid ``t_s = s*dt_sample, s = 0..n_samples``; ``status`` and ``last``
     (n_batch,); ``rec`` (n_batch, N_CH, n_rec) every ``record_every`` samples.
     """
-    for k in prange(order.shape[0]):
-        i = order[k]
-        if nsub[i] <= 0:
-            continue
-        st, s = _run_one(params[i], y0[i], nsub[i], n_samples, dt_sample, record_every, cost_w[i], bound[i],
-                         sumsq[i], peak[i], itae[i], rec[i])
-        status[i] = st
-        last[i] = s
+    for t in prange(thread_start.shape[0] - 1):
+        buffers = _buffers()
+        for g in range(thread_start[t], thread_start[t + 1]):
+            _run_group(order[group_start[g]:group_start[g + 1]], params, y0, nsub, n_samples, dt_sample,
+                       record_every, cost_w, bound, sumsq, peak, itae, status, last, rec, buffers)

@@ -55,14 +55,33 @@ def check_grid(duration: float, sample_rate: float, output_rate: float = 100.0, 
     return float(sample_rate)
 
 
-def _balanced_order(nsub: np.ndarray, active: np.ndarray) -> np.ndarray:
-    """Row order that gives every thread's contiguous chunk the same mix of cheap and costly rows."""
-    threads = numba.get_num_threads()
-    if threads < 2 or nsub.size < 2 * threads:
-        return np.arange(nsub.size)
-    cost = np.maximum(nsub, 0) * np.where(active, 2.5, 1.0)
+def _groups(params: np.ndarray, nsub: np.ndarray):
+    """Kernel schedule: rows dealt to the threads with even cost, then cut into lockstep groups.
+
+    Returns ``order`` (the rows that run), ``group_start`` (offsets of the groups
+    in ``order``) and ``thread_start`` (offsets of each thread's groups). A group
+    holds at most ``GROUP`` rows of one kind (exact, RK4 passive, RK4 active),
+    sorted by substeps, most first.
+    """
+    run = np.flatnonzero(nsub > 0)
+    threads = max(1, min(numba.get_num_threads(), run.size))
+    exact = params[run, K.P_EXACT] > 0
+    active = params[run, K.P_ACTIVE] > 0
+    kind = np.where(active, 0, np.where(exact, 2, 1))
+    cost = nsub[run] * np.where(active, 2.5, np.where(exact, 0.5, 1.0))
     ranked = np.argsort(-cost, kind="stable")
-    return np.concatenate([ranked[t::threads] for t in range(threads)])
+    order, group_start, thread_start = [], [0], [0]
+    for t in range(threads):
+        mine = ranked[t::threads]
+        mine = mine[np.lexsort((-nsub[run][mine], kind[mine]))]
+        cuts = np.flatnonzero(np.diff(kind[mine])) + 1
+        for block in np.split(mine, cuts):
+            for g in range(0, block.size, K.GROUP):
+                order.append(run[block[g:g + K.GROUP]])
+                group_start.append(group_start[-1] + order[-1].size)
+        thread_start.append(len(group_start) - 1)
+    order = np.concatenate(order) if order else np.zeros(0, dtype=np.int64)
+    return order.astype(np.int64), np.array(group_start, dtype=np.int64), np.array(thread_start, dtype=np.int64)
 
 
 def _cost_arrays(n: int, weights, bound):
@@ -159,9 +178,9 @@ def simulate(
     last = np.zeros(n, dtype=np.int64)
     rec = np.zeros((n, K.N_CH, n_rec))
     cost_w, bound = _cost_arrays(n, cost_weights, cost_bound)
-    order = _balanced_order(nsub, params[:, K.P_ACTIVE] > 0)
-    K.simulate_batch(order, params, y0, nsub, n_samples, dt, record_every, cost_w, bound,
-                     sumsq, peak, itae, status, last, rec)
+    order, group_start, thread_start = _groups(params, nsub)
+    K.simulate_batch(order, group_start, thread_start, params, y0, nsub, n_samples, dt, record_every,
+                     cost_w, bound, sumsq, peak, itae, status, last, rec)
     # flow is qc * valve displacement: its measures follow from those of the valve
     qc = params[:, K.P_QC:K.P_QC + 3]
     for acc in (peak, itae):
