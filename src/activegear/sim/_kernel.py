@@ -97,7 +97,7 @@ GROUP = 64
 #: arrays with a stride known to the compiler let it prove the rows apart and vectorize.
 G = GROUP
 #: Newton passes over all lanes; lanes still searching after them finish one by one.
-NEWTON_PASSES = 1
+NEWTON_PASSES = 2
 
 # Newton state of a lane (workspace row W_ST)
 SEARCHING = 0.0
@@ -110,26 +110,19 @@ ALIVE = -1
 
 # Workspace arrays (rows x G lanes, flat), in the tuple made by _workspace.
 W_S = 0      # 15: rd, rv, passive strut force, tyre force, PID command without the loop term
-W_R = 1      # 3: loop residual at the current valve displacement
-W_J = 2      # 9: its Jacobian, row-major
-W_SM = 3     # 1: 1 where the residual is smooth there (no limit active)
-W_T = 4      # 3: trial valve displacement
-W_D = 5      # 3: Newton step
-W_NORM = 6   # 1: squared residual at the current iterate
-W_ST = 7     # 1: Newton state
-W_R2 = 8     # 3: residual at the trial
-W_J2 = 9     # 9
-W_SM2 = 10   # 1
-W_NIT = 11   # 1: Newton steps taken
-W_FAIL = 12  # 1: 1 where the right-hand side failed
-W_TAKE = 13  # 1: 1 where the full step was taken
+W_N = 1      # the Newton state, rows N_*: one array, so that the compiler need not check it against others
+W_FAIL = 2   # 1: 1 where the right-hand side failed
+N_T = 0      # 3: trial valve displacement
+N_D = 3      # 3: Newton step from the current iterate
+N_NORM = 6   # 1: squared loop residual at the current iterate
+N_ST = 7     # 1: SEARCHING, CONVERGED, BACKTRACK or FAILED
+N_NIT = 8    # 1: Newton steps taken
+N_ROWS = 9
 
 
 @njit(cache=True, error_model="numpy")
 def _workspace():
-    return (np.zeros(15 * G), np.zeros(3 * G), np.zeros(9 * G), np.zeros(G), np.zeros(3 * G),
-            np.zeros(3 * G), np.zeros(G), np.zeros(G), np.zeros(3 * G), np.zeros(9 * G),
-            np.zeros(G), np.zeros(G), np.zeros(G), np.zeros(G))
+    return (np.zeros(15 * G), np.zeros(N_ROWS * G), np.zeros(G))
 
 
 @njit(cache=True, error_model="numpy")
@@ -160,9 +153,12 @@ def _kinematics(P, Y, LATCH, S, m, unilateral):
         ft1 = P[(P_KT + 1) * G + j] * c1
         ft2 = P[(P_KT + 2) * G + j] * c2
         # a0: relative acceleration with the passive forces only, a0 = -A fp + ft / m
-        a00 = -(P[(P_A + 0) * G + j] * fp0 + P[(P_A + 1) * G + j] * fp1 + P[(P_A + 2) * G + j] * fp2) + ft0 * P[(P_MINV + 3) * G + j]
-        a01 = -(P[(P_A + 3) * G + j] * fp0 + P[(P_A + 4) * G + j] * fp1 + P[(P_A + 5) * G + j] * fp2) + ft1 * P[(P_MINV + 4) * G + j]
-        a02 = -(P[(P_A + 6) * G + j] * fp0 + P[(P_A + 7) * G + j] * fp1 + P[(P_A + 8) * G + j] * fp2) + ft2 * P[(P_MINV + 5) * G + j]
+        a00 = (-(P[(P_A + 0) * G + j] * fp0 + P[(P_A + 1) * G + j] * fp1 + P[(P_A + 2) * G + j] * fp2)
+               + ft0 * P[(P_MINV + 3) * G + j])
+        a01 = (-(P[(P_A + 3) * G + j] * fp0 + P[(P_A + 4) * G + j] * fp1 + P[(P_A + 5) * G + j] * fp2)
+               + ft1 * P[(P_MINV + 4) * G + j])
+        a02 = (-(P[(P_A + 6) * G + j] * fp0 + P[(P_A + 7) * G + j] * fp1 + P[(P_A + 8) * G + j] * fp2)
+               + ft2 * P[(P_MINV + 5) * G + j])
         S[j], S[G + j], S[2 * G + j] = rd0, rd1, rd2
         S[3 * G + j], S[4 * G + j], S[5 * G + j] = rv0, rv1, rv2
         S[6 * G + j], S[7 * G + j], S[8 * G + j] = fp0, fp1, fp2
@@ -173,15 +169,36 @@ def _kinematics(P, Y, LATCH, S, m, unilateral):
 
 
 @njit(cache=True, error_model="numpy")
-def _residual(P, S, L, R, J, SM, m):
-    """Residual ``R(l) = l - sat(u - kd A f(l))`` of the algebraic loop at ``L``, and its Jacobian.
-
-    ``f = c1 l + c2 l|l|`` is held at the force limit (slope 0 there); a command
-    beyond the valve limit does not depend on ``l``. Written without calls or
-    branches so that the loop over lanes compiles to SIMD code.
-    """
+def _restart(LW, N, m):
+    """Put every lane's iterate in its trial, SEARCHING, with no steps taken."""
     for j in range(m):
-        l0, l1, l2 = L[j], L[G + j], L[2 * G + j]
+        for k in range(3):
+            N[(N_T + k) * G + j] = LW[k * G + j]
+        N[N_ST * G + j] = SEARCHING
+        N[N_NIT * G + j] = 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _newton_pass(P, S, LW, N, m, force, count):
+    """One Newton iteration of the algebraic loop for every SEARCHING lane; returns how many still search.
+
+    The residual ``R(x) = x - sat(u - kd A f(x))`` and its Jacobian are evaluated
+    at the trial ``x = T``. A trial that does not bring the squared residual below
+    ``NORM`` (unless ``force``) leaves its lane to BACKTRACK; otherwise it becomes
+    the iterate (and ``count`` is added to the steps taken). To start from the
+    iterate, put it in ``T`` and ``force`` it with ``count = 0``. From the iterate the
+    Newton step ``D`` gives the next trial ``T``. A step within the tolerance is
+    taken and the lane has CONVERGED: Newton's error after the step is below
+    ``kappa*|D|²`` (kappa = max c2/c1), so a small enough step is final without
+    another residual evaluation.
+
+    ``f = c1 x + c2 x|x|`` is held at the force limit (slope 0 there); a command
+    beyond the valve limit does not depend on ``x``. Limits are selects rather
+    than calls, so that the loop over lanes compiles to SIMD code.
+    """
+    searching = 0
+    for j in range(m):
+        l0, l1, l2 = N[(N_T + 0) * G + j], N[(N_T + 1) * G + j], N[(N_T + 2) * G + j]
         c1, c2, lim = P[(P_C1 + 0) * G + j], P[(P_C2 + 0) * G + j], P[(P_FMAX + 0) * G + j]
         g0 = c1 * l0 + c2 * l0 * abs(l0)
         s0 = 0.0 if abs(g0) >= lim else c1 + 2.0 * c2 * abs(l0)
@@ -195,10 +212,13 @@ def _residual(P, S, L, R, J, SM, m):
         s2 = 0.0 if abs(g2) >= lim else c1 + 2.0 * c2 * abs(l2)
         g2 = lim if g2 > lim else (-lim if g2 < -lim else g2)
         kd0, kd1, kd2 = P[(P_KD + 0) * G + j], P[(P_KD + 1) * G + j], P[(P_KD + 2) * G + j]
-        v0 = S[12 * G + j] - kd0 * (P[(P_A + 0) * G + j] * g0 + P[(P_A + 1) * G + j] * g1 + P[(P_A + 2) * G + j] * g2)
-        v1 = S[13 * G + j] - kd1 * (P[(P_A + 3) * G + j] * g0 + P[(P_A + 4) * G + j] * g1 + P[(P_A + 5) * G + j] * g2)
-        v2 = S[14 * G + j] - kd2 * (P[(P_A + 6) * G + j] * g0 + P[(P_A + 7) * G + j] * g1 + P[(P_A + 8) * G + j] * g2)
-        # rows whose command is limited do not depend on l
+        a0, a1, a2 = P[(P_A + 0) * G + j], P[(P_A + 1) * G + j], P[(P_A + 2) * G + j]
+        a3, a4, a5 = P[(P_A + 3) * G + j], P[(P_A + 4) * G + j], P[(P_A + 5) * G + j]
+        a6, a7, a8 = P[(P_A + 6) * G + j], P[(P_A + 7) * G + j], P[(P_A + 8) * G + j]
+        v0 = S[12 * G + j] - kd0 * (a0 * g0 + a1 * g1 + a2 * g2)
+        v1 = S[13 * G + j] - kd1 * (a3 * g0 + a4 * g1 + a5 * g2)
+        v2 = S[14 * G + j] - kd2 * (a6 * g0 + a7 * g1 + a8 * g2)
+        # rows whose command is limited do not depend on x
         lim = P[(P_LMAX + 0) * G + j]
         o0 = abs(v0) > lim
         v0 = lim if v0 > lim else (-lim if v0 < -lim else v0)
@@ -211,35 +231,23 @@ def _residual(P, S, L, R, J, SM, m):
         kd0 = 0.0 if o0 else kd0
         kd1 = 0.0 if o1 else kd1
         kd2 = 0.0 if o2 else kd2
-        SM[j] = 1.0 if ((s0 > 0.0) & (s1 > 0.0) & (s2 > 0.0) & (not (o0 | o1 | o2))) else 0.0
-        R[j], R[G + j], R[2 * G + j] = l0 - v0, l1 - v1, l2 - v2
-        J[j] = 1.0 + kd0 * P[(P_A + 0) * G + j] * s0
-        J[G + j] = kd0 * P[(P_A + 1) * G + j] * s1
-        J[2 * G + j] = kd0 * P[(P_A + 2) * G + j] * s2
-        J[3 * G + j] = kd1 * P[(P_A + 3) * G + j] * s0
-        J[4 * G + j] = 1.0 + kd1 * P[(P_A + 4) * G + j] * s1
-        J[5 * G + j] = kd1 * P[(P_A + 5) * G + j] * s2
-        J[6 * G + j] = kd2 * P[(P_A + 6) * G + j] * s0
-        J[7 * G + j] = kd2 * P[(P_A + 7) * G + j] * s1
-        J[8 * G + j] = 1.0 + kd2 * P[(P_A + 8) * G + j] * s2
-
-
-@njit(cache=True, error_model="numpy")
-def _newton_step(P, L, R, J, SM, T, D, NORM, ST, m):
-    """Newton step ``D`` and trial ``T = L - D`` of every lane; returns how many still search.
-
-    A searching lane whose step is within the tolerance takes it and has
-    CONVERGED: Newton's error after the step is below ``kappa*|D|²``
-    (kappa = max c2/c1), so a small enough step is final without another
-    residual evaluation.
-    """
-    searching = 0
-    for j in range(m):
-        j00, j01, j02 = J[j], J[G + j], J[2 * G + j]
-        j10, j11, j12 = J[3 * G + j], J[4 * G + j], J[5 * G + j]
-        j20, j21, j22 = J[6 * G + j], J[7 * G + j], J[8 * G + j]
-        r0, r1, r2 = R[j], R[G + j], R[2 * G + j]
-        l0, l1, l2 = L[j], L[G + j], L[2 * G + j]
+        smooth = (s0 > 0.0) & (s1 > 0.0) & (s2 > 0.0) & (not (o0 | o1 | o2))
+        r0, r1, r2 = l0 - v0, l1 - v1, l2 - v2
+        j00, j01, j02 = 1.0 + kd0 * a0 * s0, kd0 * a1 * s1, kd0 * a2 * s2
+        j10, j11, j12 = kd1 * a3 * s0, 1.0 + kd1 * a4 * s1, kd1 * a5 * s2
+        j20, j21, j22 = kd2 * a6 * s0, kd2 * a7 * s1, 1.0 + kd2 * a8 * s2
+        norm = r0 * r0 + r1 * r1 + r2 * r2
+        open_ = N[N_ST * G + j] == SEARCHING
+        # the trial becomes the iterate if it reduces the residual
+        better = (norm < N[N_NORM * G + j]) | force
+        finite = math.isfinite(l0) & math.isfinite(l1) & math.isfinite(l2)
+        N[N_ST * G + j] = ((SEARCHING if finite else FAILED) if better else BACKTRACK) if open_ else N[N_ST * G + j]
+        step = open_ & better
+        N[N_NIT * G + j] += count if step else 0.0
+        LW[j] = l0 if step else LW[j]
+        LW[G + j] = l1 if step else LW[G + j]
+        LW[2 * G + j] = l2 if step else LW[2 * G + j]
+        open_ = step & finite
         i00 = j11 * j22 - j12 * j21
         i01 = j02 * j21 - j01 * j22
         i02 = j01 * j12 - j02 * j11
@@ -255,84 +263,52 @@ def _newton_step(P, L, R, J, SM, T, D, NORM, ST, m):
         d2 = (i20 * r0 + i21 * r1 + i22 * r2) / det
         tol = 1e-10 * (1.0 + abs(l0) + abs(l1) + abs(l2))
         dmax = max(abs(d0), abs(d1), abs(d2))
-        done = (dmax <= tol) | ((SM[j] > 0.0) & (P[P_KAPPA * G + j] * dmax * dmax <= tol))
-        open_ = ST[j] == SEARCHING
+        done = (dmax <= tol) | (smooth & (P[P_KAPPA * G + j] * dmax * dmax <= tol))
         take = open_ & done
         t0, t1, t2 = l0 - d0, l1 - d1, l2 - d2
-        T[j], T[G + j], T[2 * G + j] = t0, t1, t2
-        D[j], D[G + j], D[2 * G + j] = d0, d1, d2
-        NORM[j] = r0 * r0 + r1 * r1 + r2 * r2
-        L[j] = t0 if take else l0
-        L[G + j] = t1 if take else l1
-        L[2 * G + j] = t2 if take else l2
-        ST[j] = CONVERGED if take else ST[j]
+        LW[j] = t0 if take else LW[j]
+        LW[G + j] = t1 if take else LW[G + j]
+        LW[2 * G + j] = t2 if take else LW[2 * G + j]
+        N[N_ST * G + j] = CONVERGED if take else N[N_ST * G + j]
+        N[(N_T + 0) * G + j] = t0 if open_ else N[(N_T + 0) * G + j]
+        N[(N_T + 1) * G + j] = t1 if open_ else N[(N_T + 1) * G + j]
+        N[(N_T + 2) * G + j] = t2 if open_ else N[(N_T + 2) * G + j]
+        N[(N_D + 0) * G + j] = d0 if open_ else N[(N_D + 0) * G + j]
+        N[(N_D + 1) * G + j] = d1 if open_ else N[(N_D + 1) * G + j]
+        N[(N_D + 2) * G + j] = d2 if open_ else N[(N_D + 2) * G + j]
+        N[N_NORM * G + j] = norm if open_ else N[N_NORM * G + j]
         searching += 1 if (open_ & (not done)) else 0
     return searching
 
 
 @njit(cache=True, error_model="numpy")
-def _accept(L, T, R, J, SM, R2, J2, SM2, NORM, ST, NIT, TAKE, m):
-    """Take the full step of every searching lane whose residual it reduces; the others BACKTRACK."""
-    for j in range(m):
-        open_ = ST[j] == SEARCHING
-        q0, q1, q2 = R2[j], R2[G + j], R2[2 * G + j]
-        better = q0 * q0 + q1 * q1 + q2 * q2 < NORM[j]
-        take = open_ & better
-        finite = math.isfinite(T[j]) & math.isfinite(T[G + j]) & math.isfinite(T[2 * G + j])
-        state = (SEARCHING if finite else FAILED) if better else BACKTRACK
-        ST[j] = state if open_ else ST[j]
-        NIT[j] += 1.0 if take else 0.0
-        SM[j] = SM2[j] if take else SM[j]
-        TAKE[j] = 1.0 if take else 0.0
-    for k in range(3):
-        for j in range(m):
-            L[k * G + j] = T[k * G + j] if TAKE[j] > 0.0 else L[k * G + j]
-            R[k * G + j] = R2[k * G + j] if TAKE[j] > 0.0 else R[k * G + j]
-    for k in range(9):
-        for j in range(m):
-            J[k * G + j] = J2[k * G + j] if TAKE[j] > 0.0 else J[k * G + j]
+def _newton_lane(P, S, LW, N, j, maxit):
+    """Solve lane ``j``'s loop on its own from its last iterate, with backtracking; True if it converged.
 
-
-@njit(cache=True, error_model="numpy")
-def _newton_lane(P, LW, W, j, maxit):
-    """Finish lane ``j``'s Newton iteration on its own, with backtracking; True if it converged.
-
-    It restarts from the lane's last accepted iterate: that repeats the step the
-    lockstep passes computed, then goes on as a one-design solver would, so the
-    result does not depend on the other lanes. (``A[j:]`` is lane ``j`` as lane 0.)
+    Restarting from the iterate repeats the step that the lockstep passes
+    computed, then goes on as a one-design solver would, so the result does not
+    depend on the other lanes. (``A[j:]`` is lane ``j`` as lane 0.)
     """
-    P, L = P[j:], LW[j:]
-    S, R, J, SM, T, D, NORM, ST = W[W_S][j:], W[W_R][j:], W[W_J][j:], W[W_SM][j:], W[W_T][j:], W[W_D][j:], W[W_NORM][j:], W[W_ST][j:]
-    R2, J2, SM2 = W[W_R2][j:], W[W_J2][j:], W[W_SM2][j:]
-    _residual(P, S, L, R, J, SM, 1)
-    for _ in range(maxit):
-        ST[0] = SEARCHING
-        _newton_step(P, L, R, J, SM, T, D, NORM, ST, 1)
-        if ST[0] == CONVERGED:
-            return True
+    P, S, LW, N = P[j:], S[j:], LW[j:], N[j:]
+    _restart(LW, N, 1)
+    _newton_pass(P, S, LW, N, 1, True, 0.0)
+    while N[N_ST * G] == SEARCHING and N[N_NIT * G] < maxit:
         # backtrack while the residual does not decrease (limits make it piecewise smooth)
         alpha = 1.0
         while True:
             for k in range(3):
-                T[k * G] = L[k * G] - alpha * D[k * G]
-            _residual(P, S, T, R2, J2, SM2, 1)
-            if R2[0] * R2[0] + R2[G] * R2[G] + R2[2 * G] * R2[2 * G] < NORM[0] or alpha < 1e-6:
+                N[(N_T + k) * G] = LW[k * G] - alpha * N[(N_D + k) * G]
+            _newton_pass(P, S, LW, N, 1, alpha < 1e-6, 1.0)
+            if N[N_ST * G] != BACKTRACK:
                 break
+            N[N_ST * G] = SEARCHING
             alpha *= 0.5
-        for k in range(3):
-            L[k * G] = T[k * G]
-            R[k * G] = R2[k * G]
-        for k in range(9):
-            J[k * G] = J2[k * G]
-        SM[0] = SM2[0]
-        if not (math.isfinite(L[0]) and math.isfinite(L[G]) and math.isfinite(L[2 * G])):
-            break
-    return False
+    return N[N_ST * G] == CONVERGED
 
 
 @njit(cache=True, error_model="numpy")
 def _forces(P, S, LW, Y, DY, AUX, m, active, with_aux):
-    """``DY`` from the actuator forces at the solved valve displacements; with ``with_aux`` also the forces in ``AUX``."""
+    """``DY`` from the actuator forces at the solved valve displacements (with ``with_aux``, forces into ``AUX``)."""
     for j in range(m):
         l0 = 0.0
         l1 = 0.0
@@ -361,9 +337,12 @@ def _forces(P, S, LW, Y, DY, AUX, m, active, with_aux):
         DY[3 * G + j] = Y[9 * G + j]
         DY[4 * G + j] = Y[10 * G + j]
         DY[5 * G + j] = Y[11 * G + j]
-        DY[6 * G + j] = -(P[(P_G + 0) * G + j] * fs0 + P[(P_G + 3) * G + j] * fs1 + P[(P_G + 6) * G + j] * fs2) * P[(P_MINV + 0) * G + j]
-        DY[7 * G + j] = -(P[(P_G + 1) * G + j] * fs0 + P[(P_G + 4) * G + j] * fs1 + P[(P_G + 7) * G + j] * fs2) * P[(P_MINV + 1) * G + j]
-        DY[8 * G + j] = -(P[(P_G + 2) * G + j] * fs0 + P[(P_G + 5) * G + j] * fs1 + P[(P_G + 8) * G + j] * fs2) * P[(P_MINV + 2) * G + j]
+        DY[6 * G + j] = (-(P[(P_G + 0) * G + j] * fs0 + P[(P_G + 3) * G + j] * fs1 + P[(P_G + 6) * G + j] * fs2)
+                         * P[(P_MINV + 0) * G + j])
+        DY[7 * G + j] = (-(P[(P_G + 1) * G + j] * fs0 + P[(P_G + 4) * G + j] * fs1 + P[(P_G + 7) * G + j] * fs2)
+                         * P[(P_MINV + 1) * G + j])
+        DY[8 * G + j] = (-(P[(P_G + 2) * G + j] * fs0 + P[(P_G + 5) * G + j] * fs1 + P[(P_G + 8) * G + j] * fs2)
+                         * P[(P_MINV + 2) * G + j])
         DY[9 * G + j] = (fs0 - S[9 * G + j]) * P[(P_MINV + 3) * G + j]
         DY[10 * G + j] = (fs1 - S[10 * G + j]) * P[(P_MINV + 4) * G + j]
         DY[11 * G + j] = (fs2 - S[11 * G + j]) * P[(P_MINV + 5) * G + j]
@@ -392,7 +371,8 @@ def _channels(P, Y, S, DY, AUX, m):
             AUX[(C_RD + i) * G + j] = S[i * G + j]
             AUX[(C_RV + i) * G + j] = S[(3 + i) * G + j]
             AUX[(C_FT + i) * G + j] = S[(9 + i) * G + j]
-            AUX[(C_RA + i) * G + j] = ((P[(P_G + 3 * i) * G + j] * DY[6 * G + j] + P[(P_G + 3 * i + 1) * G + j] * DY[7 * G + j]
+            AUX[(C_RA + i) * G + j] = ((P[(P_G + 3 * i) * G + j] * DY[6 * G + j]
+                                        + P[(P_G + 3 * i + 1) * G + j] * DY[7 * G + j]
                                         + P[(P_G + 3 * i + 2) * G + j] * DY[8 * G + j]) - DY[(9 + i) * G + j])
             AUX[(C_FLOW + i) * G + j] = P[(P_QC + i) * G + j] * AUX[(C_L + i) * G + j]
 
@@ -410,24 +390,17 @@ def _rhs(P, Y, LW, LATCH, DY, AUX, W, m, active, unilateral, with_aux):
     _kinematics(P, Y, LATCH, S, m, unilateral)
     failed = 0
     if active:
-        R, J, SM, T, D, NORM, ST = W[W_R], W[W_J], W[W_SM], W[W_T], W[W_D], W[W_NORM], W[W_ST]
-        R2, J2, SM2, NIT = W[W_R2], W[W_J2], W[W_SM2], W[W_NIT]
-        for j in range(m):
-            ST[j] = SEARCHING
-            NIT[j] = 0.0
-        _residual(P, S, LW, R, J, SM, m)
-        searching = _newton_step(P, LW, R, J, SM, T, D, NORM, ST, m)
+        N = W[W_N]
+        _restart(LW, N, m)
+        searching = _newton_pass(P, S, LW, N, m, True, 0.0)
         for _ in range(NEWTON_PASSES):
             if searching == 0:
                 break
-            _residual(P, S, T, R2, J2, SM2, m)
-            _accept(LW, T, R, J, SM, R2, J2, SM2, NORM, ST, NIT, W[W_TAKE], m)
-            searching = _newton_step(P, LW, R, J, SM, T, D, NORM, ST, m)
+            searching = _newton_pass(P, S, LW, N, m, False, 1.0)
         for j in range(m):
-            st = ST[j]
+            st = N[N_ST * G + j]
             if st == SEARCHING or st == BACKTRACK:
-                ok = _newton_lane(P, LW, W, j, NEWTON_MAXIT - int(NIT[j]))
-                st = CONVERGED if ok else FAILED
+                st = CONVERGED if _newton_lane(P, S, LW, N, j, NEWTON_MAXIT - N[N_NIT * G + j]) else FAILED
             FAIL[j] = 1.0 if st == FAILED else 0.0
             failed += 1 if st == FAILED else 0
     _forces(P, S, LW, Y, DY, AUX, m, active, with_aux)
@@ -474,10 +447,14 @@ def _linear_step(P, Y, YT, m):
     for r in range(12):
         b = P_PHI + 12 * r
         for j in range(m):
-            YT[r * G + j] = (((P[b * G + j] * Y[j] + P[(b + 1) * G + j] * Y[G + j] + P[(b + 2) * G + j] * Y[2 * G + j])
-                         + (P[(b + 3) * G + j] * Y[3 * G + j] + P[(b + 4) * G + j] * Y[4 * G + j] + P[(b + 5) * G + j] * Y[5 * G + j]))
-                        + ((P[(b + 6) * G + j] * Y[6 * G + j] + P[(b + 7) * G + j] * Y[7 * G + j] + P[(b + 8) * G + j] * Y[8 * G + j])
-                           + (P[(b + 9) * G + j] * Y[9 * G + j] + P[(b + 10) * G + j] * Y[10 * G + j] + P[(b + 11) * G + j] * Y[11 * G + j])))
+            YT[r * G + j] = (
+                ((P[b * G + j] * Y[j] + P[(b + 1) * G + j] * Y[G + j] + P[(b + 2) * G + j] * Y[2 * G + j])
+                 + (P[(b + 3) * G + j] * Y[3 * G + j] + P[(b + 4) * G + j] * Y[4 * G + j]
+                    + P[(b + 5) * G + j] * Y[5 * G + j]))
+                + ((P[(b + 6) * G + j] * Y[6 * G + j] + P[(b + 7) * G + j] * Y[7 * G + j]
+                    + P[(b + 8) * G + j] * Y[8 * G + j])
+                   + (P[(b + 9) * G + j] * Y[9 * G + j] + P[(b + 10) * G + j] * Y[10 * G + j]
+                      + P[(b + 11) * G + j] * Y[11 * G + j])))
     for r in range(12):
         for j in range(m):
             Y[r * G + j] = YT[r * G + j]
