@@ -57,24 +57,37 @@ def _run_to_end(args, cwd, timeout=600):  # generous: a cold numba cache compile
     return proc
 
 
+def _iterations_done(checkpoint: Path) -> int:
+    """Iterations recorded in a checkpoint (0 while there is none); it is replaced atomically, never half-written."""
+    try:
+        return int(json.loads(checkpoint.read_text())["nit"])
+    except FileNotFoundError:
+        return 0
+
+
 def test_optimize_killed_three_times_resumes_to_the_same_result(tmp_path):
     sc = _scenario(tmp_path)
     base = OPT_ARGS + ["--scenario", str(sc)]
-    # compile (and cache) the kernel first, so that the timed run is like the killed ones
+    # compile (and cache) the kernel first, so that the runs below only load it
     _run_to_end(["simulate", "--duration", "0.1", "--json"], tmp_path)
-    t0 = time.perf_counter()
     _run_to_end(base + ["--out", str(tmp_path / "whole")], tmp_path)
-    whole_time = time.perf_counter() - t0
     _check_outputs(tmp_path / "whole", clean=True)
 
+    # each run is killed a random number of iterations after it starts (plus a random
+    # fraction of an iteration): by progress, not by time, so a busy machine cannot
+    # let every run finish first
     out = tmp_path / "killed"
+    checkpoint = out / "checkpoint.json"
     rnd = random.Random(20240601)
     kills = 0
     for _ in range(3):
-        resume = (out / "checkpoint.json").exists()
+        resume = checkpoint.exists()
+        target = _iterations_done(checkpoint) + rnd.randint(1, 7)
         proc = subprocess.Popen(_cli(base + ["--out", str(out)] + (["--resume"] if resume else []), tmp_path),
                                 cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-        time.sleep(rnd.uniform(0.3, 0.9) * whole_time)
+        while proc.poll() is None and _iterations_done(checkpoint) < target:
+            time.sleep(0.001)
+        time.sleep(rnd.uniform(0.0, 0.005))
         if proc.poll() is None:
             os.kill(proc.pid, signal.SIGKILL)
             kills += 1
@@ -82,7 +95,7 @@ def test_optimize_killed_three_times_resumes_to_the_same_result(tmp_path):
         proc.stderr.close()
         if out.exists():
             _check_outputs(out, clean=False)
-    assert kills >= 1, "every run finished before its kill: make the run longer"
+    assert kills == 3, "a run finished before its kill"
     resume = ["--resume"] if (out / "checkpoint.json").exists() else []
     _run_to_end(base + ["--out", str(out)] + resume, tmp_path)
     _check_outputs(out, clean=True)
