@@ -99,7 +99,7 @@ G = GROUP
 #: Newton passes over all lanes; lanes still searching after them finish one by one.
 NEWTON_PASSES = 2
 
-# Newton state of a lane (workspace row W_ST)
+# Newton state of a lane (row N_ST of the Newton array)
 SEARCHING = 0.0
 CONVERGED = 1.0
 BACKTRACK = 2.0  # the full step did not reduce the residual: finish with a line search
