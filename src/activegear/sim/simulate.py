@@ -56,7 +56,7 @@ def check_grid(duration: float, sample_rate: float, output_rate: float = 100.0, 
 
 
 def _groups(params: np.ndarray, nsub: np.ndarray):
-    """Kernel schedule: rows dealt to the threads with even cost, then cut into lockstep groups.
+    """Kernel schedule: rows shared among the threads with even cost, then cut into lockstep groups.
 
     Returns ``order`` (the rows that run), ``group_start`` (offsets of the groups
     in ``order``) and ``thread_start`` (offsets of each thread's groups). A group
@@ -68,12 +68,28 @@ def _groups(params: np.ndarray, nsub: np.ndarray):
     exact = params[run, K.P_EXACT] > 0
     active = params[run, K.P_ACTIVE] > 0
     kind = np.where(active, 0, np.where(exact, 2, 1))
-    cost = nsub[run] * np.where(active, 2.5, np.where(exact, 0.5, 1.0))
-    ranked = np.argsort(-cost, kind="stable")
+    steps = nsub[run]
+    cost = steps * np.where(active, 2.5, np.where(exact, 0.5, 1.0))
+    # rows with several substeps per sample fill the threads one after another, so
+    # that their extra substeps run in as few, full groups as possible; then every
+    # other row goes to the least loaded thread, costliest first
+    share = cost.sum() / threads
+    loads = np.zeros(threads)
+    owner = np.empty(run.size, dtype=np.int64)
+    t = 0
+    for i in np.flatnonzero(steps > 1)[np.argsort(-steps[steps > 1], kind="stable")]:
+        if loads[t] + cost[i] > share and t < threads - 1:
+            t += 1
+        owner[i] = t
+        loads[t] += cost[i]
+    for i in np.flatnonzero(steps <= 1)[np.argsort(-cost[steps <= 1], kind="stable")]:
+        t = int(np.argmin(loads))
+        owner[i] = t
+        loads[t] += cost[i]
     order, group_start, thread_start = [], [0], [0]
     for t in range(threads):
-        mine = ranked[t::threads]
-        mine = mine[np.lexsort((-nsub[run][mine], kind[mine]))]
+        mine = np.flatnonzero(owner == t)
+        mine = mine[np.lexsort((-steps[mine], kind[mine]))]
         cuts = np.flatnonzero(np.diff(kind[mine])) + 1
         for block in np.split(mine, cuts):
             for g in range(0, block.size, K.GROUP):
