@@ -120,6 +120,18 @@ N_NIT = 8    # 1: Newton steps taken
 N_ROWS = 9
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _clip(x, lim):
+    """``x`` held within ``±lim`` (NaN stays NaN); a select, so that loops over lanes stay SIMD."""
+    return lim if x > lim else (-lim if x < -lim else x)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _valve_force(c1, c2, l):
+    """Actuator force ``c1 l + c2 l|l|`` at valve displacement ``l`` (before the force limit)."""
+    return c1 * l + c2 * l * abs(l)
+
+
 @njit(cache=True, error_model="numpy")
 def _workspace():
     return (np.zeros(15 * G), np.zeros(N_ROWS * G), np.zeros(G))
@@ -200,17 +212,17 @@ def _newton_pass(P, S, LW, N, m, force, count):
     for j in range(m):
         l0, l1, l2 = N[(N_T + 0) * G + j], N[(N_T + 1) * G + j], N[(N_T + 2) * G + j]
         c1, c2, lim = P[(P_C1 + 0) * G + j], P[(P_C2 + 0) * G + j], P[(P_FMAX + 0) * G + j]
-        g0 = c1 * l0 + c2 * l0 * abs(l0)
+        g0 = _valve_force(c1, c2, l0)
         s0 = 0.0 if abs(g0) >= lim else c1 + 2.0 * c2 * abs(l0)
-        g0 = lim if g0 > lim else (-lim if g0 < -lim else g0)
+        g0 = _clip(g0, lim)
         c1, c2, lim = P[(P_C1 + 1) * G + j], P[(P_C2 + 1) * G + j], P[(P_FMAX + 1) * G + j]
-        g1 = c1 * l1 + c2 * l1 * abs(l1)
+        g1 = _valve_force(c1, c2, l1)
         s1 = 0.0 if abs(g1) >= lim else c1 + 2.0 * c2 * abs(l1)
-        g1 = lim if g1 > lim else (-lim if g1 < -lim else g1)
+        g1 = _clip(g1, lim)
         c1, c2, lim = P[(P_C1 + 2) * G + j], P[(P_C2 + 2) * G + j], P[(P_FMAX + 2) * G + j]
-        g2 = c1 * l2 + c2 * l2 * abs(l2)
+        g2 = _valve_force(c1, c2, l2)
         s2 = 0.0 if abs(g2) >= lim else c1 + 2.0 * c2 * abs(l2)
-        g2 = lim if g2 > lim else (-lim if g2 < -lim else g2)
+        g2 = _clip(g2, lim)
         kd0, kd1, kd2 = P[(P_KD + 0) * G + j], P[(P_KD + 1) * G + j], P[(P_KD + 2) * G + j]
         a0, a1, a2 = P[(P_A + 0) * G + j], P[(P_A + 1) * G + j], P[(P_A + 2) * G + j]
         a3, a4, a5 = P[(P_A + 3) * G + j], P[(P_A + 4) * G + j], P[(P_A + 5) * G + j]
@@ -221,13 +233,13 @@ def _newton_pass(P, S, LW, N, m, force, count):
         # rows whose command is limited do not depend on x
         lim = P[(P_LMAX + 0) * G + j]
         o0 = abs(v0) > lim
-        v0 = lim if v0 > lim else (-lim if v0 < -lim else v0)
+        v0 = _clip(v0, lim)
         lim = P[(P_LMAX + 1) * G + j]
         o1 = abs(v1) > lim
-        v1 = lim if v1 > lim else (-lim if v1 < -lim else v1)
+        v1 = _clip(v1, lim)
         lim = P[(P_LMAX + 2) * G + j]
         o2 = abs(v2) > lim
-        v2 = lim if v2 > lim else (-lim if v2 < -lim else v2)
+        v2 = _clip(v2, lim)
         kd0 = 0.0 if o0 else kd0
         kd1 = 0.0 if o1 else kd1
         kd2 = 0.0 if o2 else kd2
@@ -318,15 +330,9 @@ def _forces(P, S, LW, Y, DY, AUX, m, active, with_aux):
         f2 = 0.0
         if active:
             l0, l1, l2 = LW[j], LW[G + j], LW[2 * G + j]
-            lim = P[(P_FMAX + 0) * G + j]
-            f0 = P[(P_C1 + 0) * G + j] * l0 + P[(P_C2 + 0) * G + j] * l0 * abs(l0)
-            f0 = lim if f0 > lim else (-lim if f0 < -lim else f0)
-            lim = P[(P_FMAX + 1) * G + j]
-            f1 = P[(P_C1 + 1) * G + j] * l1 + P[(P_C2 + 1) * G + j] * l1 * abs(l1)
-            f1 = lim if f1 > lim else (-lim if f1 < -lim else f1)
-            lim = P[(P_FMAX + 2) * G + j]
-            f2 = P[(P_C1 + 2) * G + j] * l2 + P[(P_C2 + 2) * G + j] * l2 * abs(l2)
-            f2 = lim if f2 > lim else (-lim if f2 < -lim else f2)
+            f0 = _clip(_valve_force(P[(P_C1 + 0) * G + j], P[(P_C2 + 0) * G + j], l0), P[(P_FMAX + 0) * G + j])
+            f1 = _clip(_valve_force(P[(P_C1 + 1) * G + j], P[(P_C2 + 1) * G + j], l1), P[(P_FMAX + 1) * G + j])
+            f2 = _clip(_valve_force(P[(P_C1 + 2) * G + j], P[(P_C2 + 2) * G + j], l2), P[(P_FMAX + 2) * G + j])
         fs0 = S[6 * G + j] + f0
         fs1 = S[7 * G + j] + f1
         fs2 = S[8 * G + j] + f2
@@ -384,7 +390,7 @@ def _rhs(P, Y, LW, LATCH, DY, AUX, W, m, active, unilateral, with_aux):
     ``LW`` (3 rows) holds the warm-start valve displacements and receives the
     solution. ``LATCH`` (3 rows) is 1 for a tyre that has met the runway
     (sequential touchdown). Returns how many lanes' algebraic loop failed to
-    converge; they are marked 1 in ``W[W_FAIL]``.
+    converge; they are marked 1 in ``W[W_FAIL]`` (which is never cleared here).
     """
     S, FAIL = W[W_S], W[W_FAIL]
     _kinematics(P, Y, LATCH, S, m, unilateral)
@@ -401,8 +407,9 @@ def _rhs(P, Y, LW, LATCH, DY, AUX, W, m, active, unilateral, with_aux):
             st = N[N_ST * G + j]
             if st == SEARCHING or st == BACKTRACK:
                 st = CONVERGED if _newton_lane(P, S, LW, N, j, NEWTON_MAXIT - N[N_NIT * G + j]) else FAILED
-            FAIL[j] = 1.0 if st == FAILED else 0.0
-            failed += 1 if st == FAILED else 0
+            if st == FAILED:
+                FAIL[j] = 1.0
+                failed += 1
     _forces(P, S, LW, Y, DY, AUX, m, active, with_aux)
     if with_aux:
         _channels(P, Y, S, DY, AUX, m)
@@ -421,8 +428,8 @@ def _partial_cost(w, n_ch, n_samples, sumsq, peak, itae):
 
 
 @njit(cache=True, error_model="numpy")
-def _accumulate(AUX, n_ch, t, w, SUMSQ, PEAK, ITAE, TOT, m):
-    """Add one sample of the first ``n_ch`` channels; returns how many lanes are not finite (``TOT`` not finite)."""
+def _accumulate(AUX, n_ch, t, w, SUMSQ, PEAK, ITAE, TOT, FLAG, m):
+    """Add one sample of the first ``n_ch`` channels; returns how many lanes are not finite (marked 1 in ``FLAG``)."""
     wt = w * t
     for j in range(m):
         TOT[j] = 0.0
@@ -437,7 +444,9 @@ def _accumulate(AUX, n_ch, t, w, SUMSQ, PEAK, ITAE, TOT, m):
             ITAE[c * G + j] += wt * ax
     bad = 0
     for j in range(m):
-        bad += 0 if math.isfinite(TOT[j]) else 1
+        if not math.isfinite(TOT[j]):
+            FLAG[j] = 1.0
+            bad += 1
     return bad
 
 
@@ -570,15 +579,15 @@ def _run_group(rows, params, y0, nsub, n_samples, dt_sample, record_every, cost_
     FAIL = W[W_FAIL]
     for s in range(n_samples + 1):
         t = s * dt_sample
+        FAIL[:m] = 0.0
         # first RK stage of this sample doubles as the channel evaluation
         if _rhs(P, Y, LW, LATCH, K1, AUX, W, m, active, unilateral, True) > 0:
             _mark(FAIL, LST, LLAST, STATUS_LOOP, s, m)
             m = _retire(lanes, IDX, LST, LLAST, m, sumsq, peak, itae, status, last)
         w = dt_sample if 0 < s < n_samples else 0.5 * dt_sample
-        if m > 0 and _accumulate(AUX, n_ch, t, w, SUMSQ, PEAK, ITAE, TOT, m) > 0:
-            for j in range(m):
-                TOT[j] = 0.0 if math.isfinite(TOT[j]) else 1.0
-            _mark(TOT, LST, LLAST, STATUS_NONFINITE, s, m)
+        FAIL[:m] = 0.0
+        if m > 0 and _accumulate(AUX, n_ch, t, w, SUMSQ, PEAK, ITAE, TOT, FAIL, m) > 0:
+            _mark(FAIL, LST, LLAST, STATUS_NONFINITE, s, m)
             m = _retire(lanes, IDX, LST, LLAST, m, sumsq, peak, itae, status, last)
         if m == 0:
             return
@@ -605,26 +614,22 @@ def _run_group(rows, params, y0, nsub, n_samples, dt_sample, record_every, cost_
         if exact:
             _linear_step(P, Y, YT, m)
         else:
+            FAIL[:m] = 0.0  # a lane whose loop fails in any stage ends at this sample
             ms = m
             for sub in range(int(NS[0])):
                 while ms > 0 and NS[ms - 1] <= sub:
                     ms -= 1
-                if sub > 0 and _rhs(P, Y, LW, LATCH, K1, AUX, W, ms, active, unilateral, False) > 0:
-                    _mark(FAIL, LST, LLAST, STATUS_LOOP, s, ms)
-                _stage(Y, K1, H, 0.5, YT, ms)
-                if _rhs(P, YT, LW, LATCH, K2, AUX, W, ms, active, unilateral, False) > 0:
-                    _mark(FAIL, LST, LLAST, STATUS_LOOP, s, ms)
-                _stage(Y, K2, H, 0.5, YT, ms)
-                if _rhs(P, YT, LW, LATCH, K3, AUX, W, ms, active, unilateral, False) > 0:
-                    _mark(FAIL, LST, LLAST, STATUS_LOOP, s, ms)
-                _stage(Y, K3, H, 1.0, YT, ms)
-                if _rhs(P, YT, LW, LATCH, K4, AUX, W, ms, active, unilateral, False) > 0:
-                    _mark(FAIL, LST, LLAST, STATUS_LOOP, s, ms)
+                if sub > 0:
+                    _rhs(P, Y, LW, LATCH, K1, AUX, W, ms, active, unilateral, False)
+                for K, K_next, c in ((K1, K2, 0.5), (K2, K3, 0.5), (K3, K4, 1.0)):
+                    _stage(Y, K, H, c, YT, ms)
+                    _rhs(P, YT, LW, LATCH, K_next, AUX, W, ms, active, unilateral, False)
                 _rk4_update(Y, K1, K2, K3, K4, H, ms)
                 if unilateral:
                     for i in range(3):
                         for j in range(ms):
                             LATCH[i * G + j] = 1.0 if Y[(3 + i) * G + j] >= P[(P_GAP + i) * G + j] else LATCH[i * G + j]
+            _mark(FAIL, LST, LLAST, STATUS_LOOP, s, m)
         if _check(Y, LST, LLAST, s, m) > 0:
             m = _retire(lanes, IDX, LST, LLAST, m, sumsq, peak, itae, status, last)
             if m == 0:
