@@ -85,25 +85,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from activegear.files import json_safe
+
 from .problem import Problem
 from .result import History, decode_floats, encode_floats
 
 __all__ = ["Algorithm", "BeesAlgorithm", "BeesSettings"]
 
 _BIT_GENERATORS = ("PCG64", "PCG64DXSM", "MT19937", "Philox", "SFC64")
-
-
-def _jsonable(value: Any) -> Any:
-    """Numpy scalars/arrays inside a (nested) dict or list to plain Python values."""
-    if isinstance(value, dict):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
 
 
 class Algorithm(abc.ABC):
@@ -291,7 +280,7 @@ class Algorithm(abc.ABC):
             "elapsed": self.elapsed,
             "best_x": None if self.best_x is None else self.best_x.tolist(),
             "best_f": encode_floats(self.best_f),
-            "rng": _jsonable(self.rng.bit_generator.state),
+            "rng": json_safe(self.rng.bit_generator.state),
             "history": self.history.to_dict(),
             "data": self._get_state(),
         }

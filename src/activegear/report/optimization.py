@@ -6,7 +6,6 @@ import json
 import os
 from pathlib import Path
 
-
 from activegear.config import dumps
 from activegear.files import atomic_write_text, json_safe
 from activegear.tuning.run import DesignOptimization

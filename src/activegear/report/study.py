@@ -15,7 +15,6 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-
 from activegear.config import dumps
 from activegear.config.schema import Aircraft, Scenario
 from activegear.files import json_safe
