@@ -213,32 +213,45 @@ def _tyre_force(P, Y, j, i):
                       Y[(3 + i) * LANES + j] - P[(P_RUNWAY + i) * LANES + j], Y[(9 + i) * LANES + j])
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _physical_lane(P, Y, KIN, j, oleo, t):
+    """Lane ``j`` of :func:`_kinematics_physical` at its own time ``t``."""
+    rd0, rd1, rd2, rv0, rv1, rv2 = _strut_motion(P, Y, j)
+    fp0, pd0 = _strut_force(P, j, 0, rd0, rv0, oleo)
+    fp1, pd1 = _strut_force(P, j, 1, rd1, rv1, oleo)
+    fp2, pd2 = _strut_force(P, j, 2, rd2, rv2, oleo)
+    ft0, pt0 = _tyre_force(P, Y, j, 0)
+    ft1, pt1 = _tyre_force(P, Y, j, 1)
+    ft2, pt2 = _tyre_force(P, Y, j, 2)
+    lift = lift_acceleration(P, j, t)
+    g = P[P_GRAVITY * LANES + j]
+    body = g - lift  # the body's acceleration from gravity and lift alone
+    # gravity and lift on top of the passive forces (the same sums, in the same order)
+    a00, a01, a02 = _passive_loop(P, j, fp0, fp1, fp2, ft0, ft1, ft2)
+    a00 = a00 + P[(P_B + 0) * LANES + j] * body - g
+    a01 = a01 + P[(P_B + 3) * LANES + j] * body - g
+    a02 = a02 + P[(P_B + 6) * LANES + j] * body - g
+    KIN[KIN_PD * LANES + j] = pd0 + pd1 + pd2 + pt0 + pt1 + pt2
+    KIN[KIN_LIFT * LANES + j] = lift
+    _store_kinematics(P, KIN, j, rd0, rd1, rd2, rv0, rv1, rv2, fp0, fp1, fp2, ft0, ft1, ft2, a00, a01, a02)
+
+
 @njit(cache=True, error_model="numpy")
 def _kinematics_physical(P, Y, KIN, m, oleo, t0, frac, STEP):
     """The physical touchdown's strut and tyre forces, lift, dissipated power and PID command (SPEC §7).
 
     The lift at the lane's own time ``t0 + frac·h`` is ``λ(t)`` times the weight;
-    gravity and lift enter the relative acceleration ``a0`` of the loop.
+    gravity and lift enter the relative acceleration ``a0`` of the loop. ``oleo`` is
+    decided here, outside the loop over lanes, with a constant inside each loop: a
+    loop that tested it per lane was vectorized with the oleo terms (gas, orifice,
+    friction) computed for every lane and discarded for linear struts, 1.8x slower.
     """
-    for j in range(m):
-        rd0, rd1, rd2, rv0, rv1, rv2 = _strut_motion(P, Y, j)
-        fp0, pd0 = _strut_force(P, j, 0, rd0, rv0, oleo)
-        fp1, pd1 = _strut_force(P, j, 1, rd1, rv1, oleo)
-        fp2, pd2 = _strut_force(P, j, 2, rd2, rv2, oleo)
-        ft0, pt0 = _tyre_force(P, Y, j, 0)
-        ft1, pt1 = _tyre_force(P, Y, j, 1)
-        ft2, pt2 = _tyre_force(P, Y, j, 2)
-        lift = lift_acceleration(P, j, t0 + frac * STEP[j])
-        g = P[P_GRAVITY * LANES + j]
-        body = g - lift  # the body's acceleration from gravity and lift alone
-        # gravity and lift on top of the passive forces (the same sums, in the same order)
-        a00, a01, a02 = _passive_loop(P, j, fp0, fp1, fp2, ft0, ft1, ft2)
-        a00 = a00 + P[(P_B + 0) * LANES + j] * body - g
-        a01 = a01 + P[(P_B + 3) * LANES + j] * body - g
-        a02 = a02 + P[(P_B + 6) * LANES + j] * body - g
-        KIN[KIN_PD * LANES + j] = pd0 + pd1 + pd2 + pt0 + pt1 + pt2
-        KIN[KIN_LIFT * LANES + j] = lift
-        _store_kinematics(P, KIN, j, rd0, rd1, rd2, rv0, rv1, rv2, fp0, fp1, fp2, ft0, ft1, ft2, a00, a01, a02)
+    if oleo:
+        for j in range(m):
+            _physical_lane(P, Y, KIN, j, True, t0 + frac * STEP[j])
+    else:
+        for j in range(m):
+            _physical_lane(P, Y, KIN, j, False, t0 + frac * STEP[j])
 
 
 @njit(cache=True, error_model="numpy")
