@@ -37,6 +37,15 @@ def presets_designs():
     return [load_design(n) for n in ("passive", "zn", "ba1", "ba2")]
 
 
+@pytest.fixture(scope="session")
+def oleo_design_sizing():
+    """``size_oleo_design`` of both gears of the a320-oleo aircraft from the oleo preset (about a minute), once per
+    session (its tests carry ``pytest.mark.xdist_group(OLEO_SIZING)``)."""
+    from activegear.certify.design_sizing import size_oleo_design
+
+    return size_oleo_design(load_aircraft("a320-oleo"), load_design("oleo"))
+
+
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)

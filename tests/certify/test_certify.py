@@ -127,8 +127,12 @@ def test_the_level_nose_clear_attitude_is_the_smallest_that_keeps_the_nose_clear
 def test_the_presets_limits_follow_their_rule():
     for name in ("a320", "a320-oleo"):
         ac = load_aircraft(name)
-        assert ac.limits == estimate_limits(ac)
+        assert dataclasses.replace(ac.limits, stroke=estimate_limits(ac).stroke) == estimate_limits(ac)
         assert (ac.landing_mass, ac.takeoff_mass) == (64500.0, 73500.0)
+    # a320's available strokes are the textbook's; a320-oleo's follow its sized gear (the oleo preset's struts)
+    assert load_aircraft("a320").limits == estimate_limits(load_aircraft("a320"))
+    oleo = load_design("oleo")
+    assert load_aircraft("a320-oleo").limits.stroke.as_tuple() == (oleo.nose.stroke, oleo.main.stroke, oleo.main.stroke)
     ac = load_aircraft("a320")
     # a gear that meets the runway alone arrests 1/(1/M + x²/I_pitch + y²/I_roll) of the airframe, plus its wheel
     M, Ip, Ir = ac.sprung_mass, ac.pitch_inertia, ac.roll_inertia

@@ -107,7 +107,7 @@ def test_the_oleo_bottom_stop_is_ten_times_the_gas_spring_at_full_stroke(oleo_ai
 
 def test_a_hard_landing_bottoms_on_the_metal_stop_and_reports_it_as_the_reference_does(oleo_aircraft):
     design = load_design("oleo")
-    sc = physical(sink_speed=6.5, duration=0.6)  # over twice the limit sink speed: the sized mains run out of stroke
+    sc = physical(sink_speed=7.0, duration=0.6)  # over twice the limit sink speed: the sized struts run out of stroke
     resp = simulate(oleo_aircraft, sc, design, record=False)
     e = resp.engineering()
     strokes = np.array([design.nose.stroke, design.main.stroke, design.main.stroke])

@@ -549,7 +549,10 @@ def tune_pin(aircraft: Aircraft, strut: GearDesign, gear: str, allowed: float, t
     the tyre is still loading, so the target must lie below ``allowed``: of all the pins
     tried, the most efficient whose 10 ft/s peak strut force and ground reaction stay within
     ``allowed`` without bottoming and whose 12 ft/s reserve drop keeps ``stroke_margin`` of
-    the stroke, is kept. The smallest area is ``smallest`` of the largest (:data:`PIN_SMALLEST`).
+    the stroke, is kept. The smallest area is ``smallest`` of the largest (:data:`PIN_SMALLEST`), and after
+    each correction every station is raised to the widest area after it: a real pin's area falls
+    monotonically along the stroke (the pin thickens as the strut closes), and the projection only
+    widens, which never stiffens the strut.
 
     Returns
     -------
@@ -570,6 +573,7 @@ def tune_pin(aircraft: Aircraft, strut: GearDesign, gear: str, allowed: float, t
         pin = metering_pin(h["stroke"], h["rate"], allowed, gas, T, smallest=smallest)
     except ValueError:  # the gas alone reaches the load within the drop's stroke: no pin can flatten it
         return PinTuning(None, None, None, history)
+    pin = (pin[0], _monotone(pin[1], smallest))
     # what the gas and the seal carry at each station: the rest of the strut force is the orifice's
     gas_seal = on_arrays(gas_force)(pin[0], o.piston_area, o.gas_pressure, o.gas_volume, T.impact_index,
                                     ATMOSPHERIC_PRESSURE) * (1.0 + T.friction)
@@ -596,14 +600,35 @@ def tune_pin(aircraft: Aircraft, strut: GearDesign, gear: str, allowed: float, t
             # before the force first reaches the target the tyre is still loading: widen there, never narrow
             reached = s[np.argmax(f >= load)] if np.any(f >= load) else s[-1]
             ratio = np.where(pin[0] < reached, np.maximum(ratio, 1.0), ratio)
-            area = pin[1] * np.sqrt(ratio)
-            pin = (pin[0], np.maximum(area, smallest * area.max()))
+            pin = (pin[0], _monotone(pin[1] * np.sqrt(ratio), smallest))
     for _, pin, limit in sorted(candidates, key=lambda c: -c[0]):
         reserve = _drop(aircraft, _with_pin(strut, pin), gear, REPORT_SPEEDS["12 ft/s"], case="reserve")
         if (reserve is not None and not reserve.bottomed and reserve.passed is not False
                 and reserve.stroke_max <= (1.0 - T.stroke_margin) * strut.stroke):
             return PinTuning(pin, limit, reserve, history)
     return PinTuning(None, None, None, history)
+
+
+def _monotone(area: np.ndarray, smallest: float) -> np.ndarray:
+    """``area`` made to fall along the stroke as a real pin's does (each station raised to the widest after it:
+    widening never stiffens the strut), its smallest ``smallest`` of its largest."""
+    area = np.maximum.accumulate(area[::-1])[::-1]
+    return np.maximum(area, smallest * area.max())
+
+
+def gear_design_load(aircraft: Aircraft, gear: str, targets: GearSizingTargets = GearSizingTargets()) -> float:
+    """The load ``gear``'s 10 ft/s drop may not exceed [N] (step 1 of :func:`size_oleo_gear`).
+
+    The aircraft's ``[limits] limit_load`` of the gear or, if less, what its limit load factor allows the
+    drop, ``(n_limit − 1)·W`` (the drop's load factor is ``1 + reaction/W`` with lift equal to weight);
+    without ``[limits]``, ``targets.load_factor·W``.
+    """
+    from activegear.certify.droptest import GEARS, drop_weight
+
+    weight, limits = drop_weight(aircraft, gear), aircraft.limits
+    if limits is None:
+        return targets.load_factor * weight
+    return min(limits.limit_load.as_tuple()[GEARS[gear]], (limits.limit_load_factor - 1.0) * weight)
 
 
 def _strut(gas: dict, stroke: float, orifice: float, pin: tuple | None, targets: GearSizingTargets) -> GearDesign:
@@ -638,7 +663,7 @@ def _drop(aircraft, strut, gear, speed, case="limit"):
 
 def size_oleo_gear(aircraft: Aircraft, gear: str = "main", targets: GearSizingTargets = GearSizingTargets(), *,
                    iterations: int = 30, areas: int = 14, pin_loads: int = PIN_LOADS,
-                   pin_passes: int = PIN_PASSES) -> OleoGearSizing:
+                   pin_passes: int = PIN_PASSES, design_load: float | None = None) -> OleoGearSizing:
     """Size a passive oleo-pneumatic strut for ``gear`` of ``aircraft`` on its simulated drop tests.
 
     1. **Loads.** ``W`` is the former §25.725(b) drop weight
@@ -660,7 +685,7 @@ def size_oleo_gear(aircraft: Aircraft, gear: str = "main", targets: GearSizingTa
        gives ``rebound_factor`` times the damping.
     5. **Metering pin** tuned on the simulated 10 ft/s drop (:func:`tune_pin`: from its
        closure-rate history, then flattened at ``pin_loads`` target loads, ``pin_passes``
-       drops each); the strut keeps it where it holds the design load and the reserve drop
+       drops each, its area falling along the stroke as a real pin's); the strut keeps it where it holds the design load and the reserve drop
        and beats the constant orifice's efficiency. The ideal drop's pin
        (:func:`metering_pin`) is reported beside it.
 
@@ -676,6 +701,9 @@ def size_oleo_gear(aircraft: Aircraft, gear: str = "main", targets: GearSizingTa
         Constant orifice areas tried per stroke.
     pin_loads, pin_passes : int, optional
         Target loads the metering pin is tuned at, and drops at each (:func:`tune_pin`).
+    design_load : float, optional
+        The design load [N] in place of step 1's (:func:`gear_design_load`): lowered by
+        :func:`~activegear.certify.design_sizing.size_oleo_design` where a landing case needs it.
 
     Returns
     -------
@@ -694,10 +722,8 @@ def size_oleo_gear(aircraft: Aircraft, gear: str = "main", targets: GearSizingTa
     i = GEARS[gear]
     m, kt, ct = (t.as_tuple()[i] for t in (aircraft.unsprung_mass, aircraft.tyre_stiffness, aircraft.tyre_damping))
     static = weight - m * GRAVITY
-    limits = aircraft.limits
-    # the drop's load factor is 1 + reaction/W with lift equal to weight: the limit load factor caps it too
-    design_load = (min(limits.limit_load.as_tuple()[i], (limits.limit_load_factor - 1.0) * weight)
-                   if limits is not None else T.load_factor * weight)
+    if design_load is None:
+        design_load = gear_design_load(aircraft, gear, T)
     allowed = (1.0 - T.load_margin) * design_load
     v_limit, v_reserve = REPORT_SPEEDS["10 ft/s"], REPORT_SPEEDS["12 ft/s"]
     # the least stroke the 10 ft/s drop's energy needs at the target efficiency, less the tyre's share: too short

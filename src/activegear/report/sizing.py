@@ -88,13 +88,14 @@ def _row(cells):
     return "| " + " | ".join(str(c) for c in cells) + " |"
 
 
-def sizing_markdown(sizings: dict, aircraft_name: str) -> str:
-    """The report's Markdown: assumptions, sized values, drops at 6, 10 and 12 ft/s, checks, iterations, pin."""
+def sizing_markdown(sizings: dict, aircraft_name: str, landing: list[str] = ()) -> str:
+    """The report's Markdown: assumptions, sized values, drops at 6, 10 and 12 ft/s, checks, iterations, pin,
+    then the lines ``landing`` (:func:`landing_markdown`) and the figures."""
     first = next(iter(sizings.values()))
     lines = [f"# Oleo gear sizing: {aircraft_name}", "",
              "Sized by `activegear size` (`activegear.certify.sizing.size_oleo_gear`) on the simulated drop tests "
-             "of the former §25.725 (drop weights of §25.725(b), lift equal to the dropped weight). Static "
-             "equilibrium isothermal, the impact polytropic (Currey, *Aircraft Landing Gear Design: Principles and "
+             "of the former §25.725 (drop weights of §25.725(b), lift equal to the dropped weight), then on the "
+             "landing cases (below). Static equilibrium isothermal, the impact polytropic (Currey, *Aircraft Landing Gear Design: Principles and "
              "Practices*, ch. 5).", "", "## Assumed values", "", _row(["value", "assumed"]), _row(["---", "---"])]
     lines += [_row([k, f"{v:g}"]) for k, v in first.assumed.items()]
     lines += ["", "## Sized struts", "", _row(["", *sizings]), _row(["---"] * (len(sizings) + 1))]
@@ -156,17 +157,51 @@ def sizing_markdown(sizings: dict, aircraft_name: str) -> str:
     for gear, z in sizings.items():
         lines += [_row([gear, f"{s:.4f}", f"{a * 1e6:.4g}", "yes" if z.pin_used else "no"])
                   for s, a in zip(z.pin_stroke, z.pin_area)]
-    lines += ["", "![load–stroke](load_stroke.png)", "", "![pressures and pin](pressures_pin.png)", ""]
+    lines += ["", *landing, "![load–stroke](load_stroke.png)", "", "![pressures and pin](pressures_pin.png)", ""]
     return "\n".join(lines)
 
 
-def write_sizing(sizings: dict, aircraft_name: str, design_toml: str, out_dir) -> list[Path]:
-    """Write design.toml, sizing.md, sizing.json, pin.csv, load_stroke.png and pressures_pin.png (atomically)."""
+def landing_markdown(result) -> list[str]:
+    """The report's section on the landing cases of an :class:`~activegear.certify.design_sizing.OleoDesignSizing`."""
+    gears = list(result.gears)
+    lines = ["## Landing cases", "",
+             "The sized struts flown in every landing case of `activegear certify`, with their strokes as the "
+             "available strokes; while a case fails, the gears are sized again on their drop tests at a lower "
+             "design load (the load factor or a gear's load too high) or with a longer stroke (a gear bottomed), "
+             "`activegear.certify.design_sizing`.", "",
+             _row(["round", *(f"{g} design load [kN]" for g in gears), *(f"{g} stroke margin" for g in gears),
+                   "load factor", "failures"]), _row(["---"] * (3 + 2 * len(gears)))]
+    for k, h in enumerate(result.rounds, 1):
+        lines.append(_row([k, *(f"{h['design_load'][g] / 1e3:.1f}" for g in gears),
+                           *(f"{h['stroke_margin'][g]:.2f}" for g in gears), f"{h['load_factor_peak']:.3f}",
+                           "; ".join(h["failures"]) or "none"]))
+    lines += ["", _row(["case", "load factor", "strut load nose / left / right [kN]",
+                        "stroke nose / left / right [m]", "efficiency nose / left / right", "result"]),
+              _row(["---"] * 6)]
+    for c in result.certification.designs[0].cases:
+        lines.append(_row([c.case.name, f"{c.load_factor_peak:.3f}",
+                           " / ".join(f"{f / 1e3:.1f}" for f in c.strut_force_peak),
+                           " / ".join(f"{x:.3f}" for x in c.stroke_max),
+                           " / ".join("—" if math.isnan(e) else f"{e:.2f}" for e in c.efficiency),
+                           "pass" if c.passed else "FAIL: " + "; ".join(f.text for f in c.failures)]))
+    lines += ["", f"Limit load factor {result.certification.limits.limit_load_factor:g}."]
+    for g, (stroke, available) in result.longer_than_available.items():
+        lines.append(f"The {g} stroke, {stroke:.4f} m, exceeds the aircraft's `[limits.stroke]` "
+                     f"({available:.4f} m): the aircraft file's available stroke should follow the sized gear.")
+    return lines + [""]
+
+
+def write_sizing(result, aircraft_name: str, design_toml: str, out_dir) -> list[Path]:
+    """Write design.toml, sizing.md, sizing.json, pin.csv, load_stroke.png and pressures_pin.png (atomically).
+
+    ``result`` is an :class:`~activegear.certify.design_sizing.OleoDesignSizing`.
+    """
+    sizings = result.gears
     out = prepare_output_dir(out_dir)
     paths = [out / n for n in ("design.toml", "sizing.md", "sizing.json", "pin.csv", "load_stroke.png",
                                "pressures_pin.png")]
     atomic_write_text(paths[0], design_toml)
-    atomic_write_text(paths[1], sizing_markdown(sizings, aircraft_name))
+    atomic_write_text(paths[1], sizing_markdown(sizings, aircraft_name, landing_markdown(result)))
     doc = {gear: {"holds": z.holds, "checks": z.checks, "stroke": z.strut.stroke, "static_stroke": z.static_stroke,
                   "design_load": z.design_load, "drop_weight": z.drop_weight,
                   "drops": {k: {f: v for f, v in r.to_dict().items() if f != "failures"} for k, r in z.drops.items()},
@@ -174,6 +209,10 @@ def write_sizing(sizings: dict, aircraft_name: str, design_toml: str, out_dir) -
                   "history": z.history, "pin_history": z.pin_history,
                   "constant_orifice": {f: v for f, v in z.constant_orifice.to_dict().items() if f != "failures"}}
            for gear, z in sizings.items()}
+    doc["landing_cases"] = {"pass": result.passed, "rounds": result.rounds,
+                            "longer_than_available": {g: {"stroke": s, "available": a}
+                                                      for g, (s, a) in result.longer_than_available.items()},
+                            "cases": result.certification.designs[0].to_dict()["cases"]}
     atomic_write_text(paths[2], json.dumps(json_safe(doc), indent=2, allow_nan=False) + "\n")
     pin = ["gear,stroke [m],orifice area [m2]"] + [f"{g},{s:.6g},{a:.6g}" for g, z in sizings.items()
                                                   for s, a in zip(z.pin_stroke, z.pin_area)]
