@@ -1,6 +1,7 @@
 """Regenerate the figures and numbers of docs/sizing.md:  python docs/figures/sizing_figures.py [textbook.toml]
 
-The sized struts come from ``size_oleo_gear`` on the a320-oleo aircraft; the comparison is with the textbook
+The sized struts come from ``size_oleo_design`` on the a320-oleo aircraft (drop tests, then landing cases; it
+prints the landing-case table of docs/sizing.md); the comparison is with the textbook
 sizing of ``activegear.model.oleo.size_oleo_struts`` (the oleo preset before it was sized on the drop tests),
 built here from the same aircraft.
 """
@@ -14,18 +15,22 @@ import numpy as np
 
 from activegear import load_aircraft
 from activegear.certify.droptest import drop_test
-from activegear.certify.sizing import REPORT_SPEEDS, size_oleo_gear
+from activegear.certify.design_sizing import size_oleo_design
+from activegear.certify.sizing import REPORT_SPEEDS
+from activegear.config import load_design
 from activegear.config.schema import Design
 from activegear.model.oleo import size_oleo_struts
 from activegear.render.figures import pyplot, save_figure
-from activegear.report.sizing import load_stroke_figure, pin_figure
+from activegear.report.sizing import landing_markdown, load_stroke_figure, pin_figure
 
 HERE = Path(__file__).parent
 
 
 def main() -> None:
     ac = load_aircraft("a320-oleo")
-    sized = {g: size_oleo_gear(ac, g) for g in ("main", "nose")}
+    result = size_oleo_design(ac, load_design("oleo"))
+    print("\n".join(landing_markdown(result)))
+    sized = result.gears
     save_figure(load_stroke_figure(sized), HERE / "sizing_load_stroke.png")
     save_figure(pin_figure(sized), HERE / "sizing_pressures_pin.png")
     nose, main = size_oleo_struts(ac)
@@ -49,8 +54,8 @@ def main() -> None:
                       f"{r.efficiency:.3f} | {'yes' if r.bottomed else 'no'} |")
         ax.axhline(sized[gear].design_load / 1e3, color="r", lw=0.9, label="design load")
         ax.set(xlabel="stroke [m]", ylabel="strut force [kN]", title=f"{gear} gear: textbook (dashed) and sized")
-        ax.legend(fontsize=7, ncol=2, loc="upper left")
-        ax.set_ylim(0, 1.3 * sized[gear].design_load / 1e3)
+        ax.legend(fontsize=7, ncol=2, loc="lower right")
+        ax.set_ylim(0, 1.45 * sized[gear].design_load / 1e3)
         ax.grid(alpha=0.3)
     fig.tight_layout()
     save_figure(fig, HERE / "sizing_textbook_comparison.png")

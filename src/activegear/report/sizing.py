@@ -93,7 +93,8 @@ def sizing_markdown(sizings: dict, aircraft_name: str, landing: list[str] = ()) 
     then the lines ``landing`` (:func:`landing_markdown`) and the figures."""
     first = next(iter(sizings.values()))
     lines = [f"# Oleo gear sizing: {aircraft_name}", "",
-             "Sized by `activegear size` (`activegear.certify.sizing.size_oleo_gear`) on the simulated drop tests "
+             "Sized by `activegear size` (`activegear.certify.design_sizing.size_oleo_design`, each gear by "
+             "`activegear.certify.sizing.size_oleo_gear`) on the simulated drop tests "
              "of the former §25.725 (drop weights of §25.725(b), lift equal to the dropped weight), then on the "
              "landing cases (below). Static equilibrium isothermal, the impact polytropic (Currey, *Aircraft Landing Gear Design: Principles and "
              "Practices*, ch. 5).", "", "## Assumed values", "", _row(["value", "assumed"]), _row(["---", "---"])]
