@@ -173,6 +173,7 @@ def test_the_oleo_preset_passes_every_landing_case(a320_oleo):
 def test_the_sizing_lowers_the_design_loads_until_the_landing_cases_pass(a320_oleo, oleo_design_sizing):
     z, T = oleo_design_sizing, GearSizingTargets()
     assert z.passed and z.holds and not z.failures
+    assert z.message == f"every landing case passes after {len(z.rounds)} rounds"
     first, second = z.rounds[0], z.rounds[1]
     # the drop sizing alone gives a three-point landing above the limit load factor
     assert first["design_load"] == {g: gear_design_load(a320_oleo, g) for g in ("main", "nose")}
@@ -187,13 +188,22 @@ def test_the_sizing_lowers_the_design_loads_until_the_landing_cases_pass(a320_ol
     assert z.design.main == z.gears["main"].strut and z.design.nose == z.gears["nose"].strut
 
 
-def test_a_landing_case_no_adjustment_reaches_is_reported_not_retried(a320_oleo):
+def test_a_landing_case_no_adjustment_reaches_is_reported_not_retried(a320_oleo, monkeypatch, tmp_path, capsys):
     # a gear kept from the base design that fails cannot be resized: one round, and its failure said
     base = load_design("oleo")
     short = replace(base, main=replace(base.main, stroke=0.25))
     result = size_oleo_design(a320_oleo, short, ("nose",), rounds=3)
     assert len(result.rounds) == 1 and not result.passed and list(result.gears) == ["nose"]
     assert any(": left main bottomed" in f for f in result.failures), result.failures
+    assert result.message.startswith("the landing cases fail in a way resizing the nose gear cannot reach: ")
+    # size says so, case by case, and exits 1 (the files written)
+    from activegear.certify import design_sizing
+
+    monkeypatch.setattr(design_sizing, "size_oleo_design", lambda *args, **kwargs: result)
+    assert main(["size", "--aircraft", "a320-oleo", "--gear", "nose", "--out", str(tmp_path)]) == 1
+    out = capsys.readouterr().out
+    assert "fails: landing-weight-10fps: left main bottomed" in out and "cannot reach" in out
+    assert (tmp_path / "design.toml").exists()
 
 
 @OLEO_SIZING

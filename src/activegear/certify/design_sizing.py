@@ -61,6 +61,8 @@ class OleoDesignSizing:
         ``load_factor_peak`` (the highest over the limit landings) and ``failures`` (texts).
     longer_than_available : dict of str to tuple of float
         Sized gears whose stroke exceeds the aircraft's ``[limits.stroke]``: ``(stroke, available)`` [m].
+    message : str
+        Why the sizing stopped: every case passes, the rounds ran out, or a failure no adjustment reaches.
     """
 
     design: Design
@@ -68,6 +70,7 @@ class OleoDesignSizing:
     certification: object
     rounds: list[dict]
     longer_than_available: dict
+    message: str = ""
 
     @property
     def passed(self) -> bool:
@@ -173,8 +176,14 @@ def size_oleo_design(aircraft: Aircraft, base: Design, gears: Sequence[str] = ("
         history.append({"design_load": dict(load), "stroke_margin": dict(margin), "failures": texts,
                         "load_factor_peak": max(c.load_factor_peak for c in cases if not c.case.reserve)})
         scale, stroke, fixed = _adjustments(result, limits, gears, targets.load_margin)
-        if not texts or fixed:
+        if not texts:
+            message = f"every landing case passes after {k + 1} round{'s' if k else ''}"
             break
+        if fixed:
+            message = ("the landing cases fail in a way resizing the " + " and ".join(gears) + " gear cannot "
+                       "reach: " + "; ".join(fixed))
+            break
+        message = f"{len(texts)} landing-case failure{'s' if len(texts) > 1 else ''} left after {rounds} rounds"
         for g, f in scale.items():
             load[g] *= f
         for g in stroke:
@@ -182,4 +191,4 @@ def size_oleo_design(aircraft: Aircraft, base: Design, gears: Sequence[str] = ("
     available = limits.stroke.as_tuple()
     longer = {g: (sized[g].strut.stroke, min(available[i] for i in GEAR_TYPES[g])) for g in gears
               if sized[g].strut.stroke > min(available[i] for i in GEAR_TYPES[g])}
-    return OleoDesignSizing(design, sized, result, history, longer)
+    return OleoDesignSizing(design, sized, result, history, longer, message)

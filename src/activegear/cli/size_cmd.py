@@ -57,7 +57,7 @@ def size(aircraft, gear, design, efficiency, name, out_dir):
                                                 progress=err.print)
     except SizingError as exc:
         err.print(f"error: {exc}")
-        raise SystemExit(_exit.FAILED) from None
+        raise click.exceptions.Exit(_exit.FAILED) from None
     sizings = result.gears
     sized = dataclasses.replace(result.design, name=name, description=(
         f"Passive oleo struts sized by activegear size for {ac.name}: {', '.join(sizings)} on the simulated drop "
@@ -78,7 +78,7 @@ def size(aircraft, gear, design, efficiency, name, out_dir):
     for line in summary(result):
         _print_wrapped(line)
     if not result.holds:
-        raise SystemExit(_exit.FAILED)
+        raise click.exceptions.Exit(_exit.FAILED)
 
 
 def summary(result) -> list[str]:
@@ -101,6 +101,8 @@ def summary(result) -> list[str]:
     lines.append(f"landing cases: {sum(c.passed for c in cases)} of {len(cases)} pass, load factor {n:.3g} "
                  f"(limit {limit:g}), {rounds} round{'s' if rounds > 1 else ''}")
     lines += [f"  fails: {text}" for text in result.failures]
+    if not result.passed:
+        lines.append(f"  {result.message}")
     for g, (stroke, available) in result.longer_than_available.items():
         lines.append(f"  note: {g} stroke {stroke:.4f} m > [limits.stroke] {available:.4f} m (flown with the "
                      f"sized stroke available)")
