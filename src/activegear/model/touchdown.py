@@ -281,7 +281,8 @@ class TouchdownModel:
         """``λ(t)``: lift as a fraction of the weight at time ``t`` [s] (SPEC §7); ``lift_start`` while ``t <= 0``."""
         return on_arrays(lift_factor)(t, self.lift_decay_time, self.lift_start, self.lift_end)
 
-    def linearised(self, valve=0.0, *, stiffest: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def linearised(self, valve=0.0, *, stiffest: bool = False,
+                   oleo_damping: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Each strut as a relative mass, damper and spring, the actuator linearised at ``valve``.
 
         With ``f ≈ slope·l`` and ``l = kp·rv + ki·rd + kd·ra`` an active strut acts as
@@ -294,12 +295,15 @@ class TouchdownModel:
         of it) and its seal friction's slope at rest under the static load. With ``stiffest``, the strut's stiffest state instead: the gas
         at the end of its stroke and the end stops engaged (a strut with a stroke
         limit, every oleo strut). The simulator's step must be stable in both.
+        Without ``oleo_damping`` the orifices and the seal friction are left out: a strut
+        that strikes its bottom stop has almost stopped closing, so its orifice hardly damps the stop's ringing.
 
         Parameters
         ----------
         valve : float or ndarray, shape (n, 3)
             Valve displacement |l| [m] at which the quadratic term is linearised.
         stiffest : bool, optional
+        oleo_damping : bool, optional
 
         Returns
         -------
@@ -319,7 +323,8 @@ class TouchdownModel:
         # compression at the sink speed, rebound (slower) at half of it; friction's slope at rest under the static load
         v = self.scenario.sink_speed
         orifice = np.maximum(2.0 * self.orifice * v, self.rebound_orifice * v)
-        dc = dc + orifice + np.where(self.oleo, self.friction * loads / self.friction_velocity, 0.0)
+        if oleo_damping:
+            dc = dc + orifice + np.where(self.oleo, self.friction * loads / self.friction_velocity, 0.0)
         dk = dk + stiffness
         if stiffest:
             dk = dk + np.where(np.isfinite(self.stroke) | self.oleo, np.maximum(self.stop_stiffness,
@@ -341,9 +346,9 @@ class TouchdownModel:
         singular in float64, shape (n,): its linearisation cannot be inverted."""
         return mass_condition(self.mass, self.B, self.linearised(valve)[0]) >= MAX_CONDITION
 
-    def system_matrices(self, valve=0.0, *, stiffest: bool = False) -> np.ndarray:
+    def system_matrices(self, valve=0.0, *, stiffest: bool = False, oleo_damping: bool = True) -> np.ndarray:
         """:meth:`state_matrices` of the struts :meth:`linearised` at ``valve``, shape (n, 12, 12)."""
-        return self.state_matrices(*self.linearised(valve, stiffest=stiffest))
+        return self.state_matrices(*self.linearised(valve, stiffest=stiffest, oleo_damping=oleo_damping))
 
 
 def parameter_columns(aircraft: Aircraft, scenario: Scenario, arrays: DesignArrays) -> dict:

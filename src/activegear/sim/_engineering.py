@@ -32,7 +32,7 @@ from activegear.sim._rhs import lift_acceleration
 
 #: A hash of the sources this module's compiled code depends on (see ``_stamp``): numba's cache of
 #: this file is renewed only when this file changes. ``python -m activegear.sim._stamp --write``.
-SOURCES_STAMP = "88bca3a31112cd12"
+SOURCES_STAMP = "0608ed8aba7db950"
 
 
 @njit(cache=True, inline="always", error_model="numpy")

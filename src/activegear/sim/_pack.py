@@ -170,8 +170,9 @@ def step_limit(model: TouchdownModel, rows: np.ndarray | None = None) -> np.ndar
     linearised at the valve displacement that the proportional term commands at the
     sink speed, a conservative slope. In the physical model the step must also be
     stable (not accurate: they last briefly) with the end stops engaged and the gas
-    spring at the end of its stroke; with oleo struts, whose bottom stop is metal to metal, resolved
-    (``STOP_STEP_FACTOR``).
+    spring at the end of its stroke; with oleo struts, whose bottom stop is metal to metal, its ringing resolved
+    (``STOP_STEP_FACTOR``) with the orifices' damping left out, as it is when the strut strikes the stop nearly at rest.
+    The orifices' own fast, heavily damped mode (``2·c·ṡ`` at the sink speed over an unsprung mass) needs stability only.
     """
     valve = _linearisation_valve(model)
     duration = model.scenario.duration
@@ -191,9 +192,14 @@ def step_limit(model: TouchdownModel, rows: np.ndarray | None = None) -> np.ndar
             h_stab = STEP_FACTOR / np.maximum(mag, 1e-300)
             h[ok] = np.minimum(h_acc, h_stab).min(axis=1)
             if model.physical:
-                # an oleo strut's metal-to-metal stop rings while struck: resolve it, not only survive it
-                factor = np.where(model.oleo.any(axis=1), STOP_STEP_FACTOR, STEP_FACTOR)[ok]
-                h[ok] = np.minimum(h[ok], factor / np.maximum(np.abs(eigenvalues(A_stiff[ok])), 1e-300).max(axis=1))
+                h[ok] = np.minimum(h[ok], STEP_FACTOR / np.maximum(np.abs(eigenvalues(A_stiff[ok])), 1e-300).max(axis=1))
+                # an oleo strut's metal-to-metal stop rings while struck, when the orifice hardly damps
+                # it (the strut has almost stopped closing): resolve that ringing, not only survive it
+                oleo = ok & model.oleo.any(axis=1)
+                if oleo.any():
+                    A_struck = model.system_matrices(valve, stiffest=True, oleo_damping=False)[oleo]
+                    ring = np.maximum(np.abs(eigenvalues(A_struck)), 1e-300).max(axis=1)
+                    h[oleo] = np.minimum(h[oleo], STOP_STEP_FACTOR / ring)
     return np.where(np.isnan(h), 0.0, h)  # eigenvalues that failed: no step is safe
 
 

@@ -160,16 +160,21 @@ def lift_acceleration(P, j, t):
 def _pin_area(P, j, i, s):
     """The orifice area [m²] that strut ``i``'s metering pin leaves at stroke ``s`` (PCHIP; end values outside).
 
-    Every interval is evaluated and the one holding ``s`` selected, so that the loop over lanes stays SIMD;
-    the padding's intervals have no width and hold nothing.
+    The interval holding ``s`` is selected without a branch, so that the loop over lanes stays SIMD, and its
+    cubic evaluated once; the padding's intervals have no width and hold nothing.
     """
     x, a, d = (P_PIN_X + i * N_PIN) * LANES + j, (P_PIN_A + i * N_PIN) * LANES + j, (P_PIN_D + i * N_PIN) * LANES + j
-    area = P[a] if s < P[x] else P[a + (N_PIN - 1) * LANES]
+    inside = False
+    x0, x1, a0, a1, d0, d1 = P[x], P[x + LANES], P[a], P[a + LANES], P[d], P[d + LANES]
     for k in range(N_PIN - 1):
-        x0, x1 = P[x + k * LANES], P[x + (k + 1) * LANES]
-        value = hermite(s, x0, x1, P[a + k * LANES], P[a + (k + 1) * LANES], P[d + k * LANES], P[d + (k + 1) * LANES])
-        area = value if (s >= x0) & (s < x1) else area
-    return area
+        lo, hi = P[x + k * LANES], P[x + (k + 1) * LANES]
+        here = (s >= lo) & (s < hi)
+        inside = inside | here
+        x0, x1 = (lo, hi) if here else (x0, x1)
+        a0, a1 = (P[a + k * LANES], P[a + (k + 1) * LANES]) if here else (a0, a1)
+        d0, d1 = (P[d + k * LANES], P[d + (k + 1) * LANES]) if here else (d0, d1)
+    outside = P[a] if s < P[x] else P[a + (N_PIN - 1) * LANES]
+    return hermite(s, x0, x1, a0, a1, d0, d1) if inside else outside
 
 
 @njit(cache=True, inline="always", error_model="numpy")
