@@ -6,6 +6,7 @@ fast and needs no display.
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,6 +29,36 @@ def pyplot():
 
     plt.rcParams["svg.hashsalt"] = "activegear"  # reproducible SVG ids
     return plt
+
+
+_SUPERSCRIPTS = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def _decade(value: float, _position=None) -> str:
+    """``10⁻³`` for a power of ten, the number itself otherwise."""
+    if not value > 0.0:
+        return ""
+    exponent = math.log10(value)
+    if abs(exponent - round(exponent)) > 1e-9:
+        return f"{value:g}"
+    return "10" + str(round(exponent)).translate(_SUPERSCRIPTS)
+
+
+def log_axis(axis) -> None:
+    """Label a log axis's decades as ``10⁻³`` in plain text and its minor ticks not at all.
+
+    matplotlib's default labels are math text, whose parser takes a sixth of a report's
+    drawing time; these read the same.
+
+    Parameters
+    ----------
+    axis : matplotlib.axis.Axis
+        E.g. ``ax.yaxis`` of an axes with a log scale.
+    """
+    from matplotlib.ticker import FuncFormatter, NullFormatter
+
+    axis.set_major_formatter(FuncFormatter(_decade))
+    axis.set_minor_formatter(NullFormatter())
 
 
 def save_figure(fig, path: str | os.PathLike, *, dpi: int = 120) -> None:

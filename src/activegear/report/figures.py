@@ -10,7 +10,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from activegear.render.figures import pyplot, save_figure
+from activegear.render.figures import log_axis, pyplot, save_figure
 from activegear.signals.channels import CHANNELS
 
 #: the paper's Figs 7–12
@@ -76,6 +76,7 @@ def response_figure(responses, channels: Sequence[str] = PAPER_CHANNELS, *, titl
                 keep = (f > 0) & (f <= max_frequency)
                 ax_f.semilogy(f[keep], np.maximum(pxx[i][keep], 1e-300), lw=1.1, label=label)
         ax_t.set_ylabel(f"{ch.label}\n[{ch.unit}]", fontsize=8)
+        log_axis(ax_f.yaxis)
         ax_f.set_ylabel(f"PSD [{ch.unit}²/Hz]", fontsize=8)
         ax_t.grid(alpha=0.3)
         ax_f.grid(alpha=0.3, which="both")

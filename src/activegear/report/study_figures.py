@@ -9,7 +9,7 @@ import numpy as np
 from activegear.files import prepare_output_dir
 from activegear.pipeline import paper
 from activegear.pipeline.reproduction import BA_KEYS, LABELS, ReproductionResult, StudyProgress
-from activegear.render.figures import FigureFile, pyplot, save_png_svg
+from activegear.render.figures import FigureFile, log_axis, pyplot, save_png_svg
 from activegear.signals.channels import CHANNELS
 
 #: figure number -> measure, for each landing
@@ -49,6 +49,7 @@ def measure_figure(series, measure: str, title: str, *, max_frequency: float = 1
         ax_f.semilogy(f[keep], np.maximum(pxx[keep], 1e-300), color=color, ls=ls, lw=1.2, label=label)
     ax_t.set_xlabel("time [s]")
     ax_t.set_ylabel(f"{ch.label} [{ch.unit}]")
+    log_axis(ax_f.yaxis)
     ax_f.set_xlabel("frequency [Hz]")
     unit = f"({ch.unit})" if any(c in ch.unit for c in "·/") else ch.unit
     ax_f.set_ylabel(f"PSD of {ch.label.lower()} [{unit}²/Hz]")

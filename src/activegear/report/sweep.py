@@ -265,7 +265,7 @@ def histogram_figure(study, frame):
 
 def exceedance_figure(study, frame):
     """``P(measure > x)`` against ``x``, designs overlaid; the estimate at each limit with its 95 % interval."""
-    from activegear.render.figures import pyplot
+    from activegear.render.figures import log_axis, pyplot
 
     plt = pyplot()
     keys = _plotted_measures(study)
@@ -301,6 +301,7 @@ def exceedance_figure(study, frame):
             if zero:
                 ax.plot([], [], "v", color="0.3", ms=6, label="none exceeded: 95 % upper bound")
         ax.set_yscale("log")
+        log_axis(ax.yaxis)
         ax.set_ylim(floor * 0.8, 1.2)
         ax.set_xlabel(measure_label(key))
         ax.set_ylabel("P(measure > x)")

@@ -141,6 +141,7 @@ class _Model:
         self.y0[:12] = y0
         self.energy0 = 0.5 * float(self.m @ y0[6:] ** 2) - self.g * float(self.m[0] * y0[0] + self.m[3:] @ y0[3:6])
         self.guess = np.zeros(6)
+        self.eye = np.eye(6)
         # modes: tyre in contact, bottom stop engaged, top-out stop engaged (a paper tyre is always in contact,
         # or, with sequential touchdown, pushes only until it has met the runway: then it is "latched")
         self.contact = np.ones(3, dtype=bool)
@@ -173,7 +174,7 @@ class _Model:
         flow = self.qc * l
         f = self.ka * flow + self.kb * flow * np.abs(flow)
         slope = self.qc * (self.ka + 2.0 * self.kb * np.abs(flow))
-        return np.clip(f, -self.fmax, self.fmax), slope * (np.abs(f) <= self.fmax)
+        return np.minimum(np.maximum(f, -self.fmax), self.fmax), slope * (np.abs(f) <= self.fmax)
 
     def tyre(self, q, qd):
         """Tyre forces, their compression and the power their damping dissipates, in the current mode."""
@@ -227,8 +228,8 @@ class _Model:
         self.contact, self.bottom, self.topout = on[:3].copy(), on[3:6].copy(), on[6:].copy()
 
     # ------------------------------------------------------------------ right-hand side
-    def parts(self, t, y):
-        """Accelerations and every channel at time ``t`` and state ``y``, in the current mode."""
+    def _solve(self, t, y):
+        """The accelerations at time ``t`` and state ``y`` in the current mode, and what the rates and channels need."""
         q, qd = y[:6], y[6:12]
         ft, delta, tyre_dissipated = self.tyre(q, qd)
         rd, rv = self.B @ q, self.B @ qd
@@ -238,10 +239,10 @@ class _Model:
         lift = self.lift(t) if self.physical else 0.0
         base[0] += self.m[0] * self.g - lift
         base[3:] += self.m[3:] * self.g
+        command = self.kp * rv + self.ki * rd  # the valve command without its acceleration term
 
         def valve(qdd):
-            ra = self.B @ qdd
-            return np.clip(self.kp * rv + self.ki * rd + self.kd * ra, -self.lmax, self.lmax)
+            return np.minimum(np.maximum(command + self.kd * (self.B @ qdd), -self.lmax), self.lmax)
 
         def force(qdd):
             return self.actuator(valve(qdd))[0]
@@ -251,9 +252,9 @@ class _Model:
         f = np.zeros(3)
         if self.active.any():
             def jac(a):
-                u = self.kp * rv + self.ki * rd + self.kd * (self.B @ a)
-                slope = self.actuator(np.clip(u, -self.lmax, self.lmax))[1] * (np.abs(u) <= self.lmax)
-                return np.eye(6) + (self.B.T * (slope * self.kd)) @ self.B / self.m[:, None]
+                u = command + self.kd * (self.B @ a)
+                slope = self.actuator(np.minimum(np.maximum(u, -self.lmax), self.lmax))[1] * (np.abs(u) <= self.lmax)
+                return self.eye + (self.B.T * (slope * self.kd)) @ self.B / self.m[:, None]
 
             def resid(a):
                 return a - (base - self.B.T @ force(a)) / self.m
@@ -261,16 +262,18 @@ class _Model:
             # Newton with backtracking: the limits make the residual piecewise smooth
             qdd = self.guess.copy()
             r = resid(qdd)
+            size = math.sqrt(r @ r)
             for _ in range(200):
                 step = np.linalg.solve(jac(qdd), r)
                 alpha = 1.0
                 while True:
                     trial = qdd - alpha * step
                     r_trial = resid(trial)
-                    if np.linalg.norm(r_trial) < np.linalg.norm(r) or alpha < 1e-6:
+                    size_trial = math.sqrt(r_trial @ r_trial)
+                    if size_trial < size or alpha < 1e-6:
                         break
                     alpha *= 0.5
-                qdd, r = trial, r_trial
+                qdd, r, size = trial, r_trial, size_trial
                 if np.max(np.abs(alpha * step)) <= 1e-13 * (1.0 + np.max(np.abs(qdd))):
                     break
             else:
@@ -278,19 +281,28 @@ class _Model:
             self.guess = qdd
             f = force(qdd)
         l = valve(qdd) if self.active.any() else np.zeros(3)
-        fs = fp + f
-        A, Bf, C, D = self.wk
         u = qdd[0] - self.seat * qdd[1]
+        return q, qd, qdd, rd, rv, fp, ft, f, l, delta, lift, u, strut_dissipated.sum() + tyre_dissipated.sum()
+
+    def _rates(self, y, qd, rv, f, l, lift, u, dissipated):
+        A, Bf, _, _ = self.wk
+        return dict(filter=A @ y[_FILTER] + Bf[:, 0] * u, diss=dissipated, lift=lift * qd[0], act=-(f * rv).sum(),
+                    hyd=self.qc * np.abs(l) * self.dp)
+
+    def parts(self, t, y):
+        """Accelerations and every channel at time ``t`` and state ``y``, in the current mode."""
+        q, qd, qdd, rd, rv, fp, ft, f, l, delta, lift, u, dissipated = self._solve(t, y)
+        rates = self._rates(y, qd, rv, f, l, lift, u, dissipated)
+        _, _, C, D = self.wk
         xf = y[_FILTER]
-        rates = dict(filter=A @ xf + Bf[:, 0] * u, diss=strut_dissipated.sum() + tyre_dissipated.sum(),
-                     lift=lift * qd[0], act=-(f * rv).sum(), hyd=self.qc * np.abs(l) * self.dp)
-        channels = dict(q=q, qd=qd, qdd=qdd, rd=rd, rv=rv, ra=self.B @ qdd, fs=fs, ft=ft, f=f, l=l, flow=self.qc * l,
-                        delta=delta, n=1.0 - qdd[0] / GRAVITY, aw=float(C[0] @ xf + D[0, 0] * u),
+        channels = dict(q=q, qd=qd, qdd=qdd, rd=rd, rv=rv, ra=self.B @ qdd, fs=fp + f, ft=ft, f=f, l=l,
+                        flow=self.qc * l, delta=delta, n=1.0 - qdd[0] / GRAVITY, aw=float(C[0] @ xf + D[0, 0] * u),
                         power=self.qc * np.abs(l) * self.dp, lift=lift)
         return qdd, rates, channels
 
     def rhs(self, t, y):
-        qdd, r, _ = self.parts(t, y)
+        _, qd, qdd, _, rv, _, _, f, l, _, lift, u, dissipated = self._solve(t, y)  # no channels: solve_ivp's calls
+        r = self._rates(y, qd, rv, f, l, lift, u, dissipated)
         dy = np.empty(N_STATE)
         dy[:6] = y[6:12]
         dy[6:12] = qdd
