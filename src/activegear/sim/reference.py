@@ -101,6 +101,7 @@ class _Model:
         # a metering pin: the compression orifice's area along the stroke, a monotone cubic through its table
         self.pins = [PchipInterpolator(x.metering_pin.stroke, x.metering_pin.area) if x and x.metering_pin else None
                      for x in o]
+        self.pin_ends = [(float(pin.x[0]), float(pin.x[-1])) if pin is not None else None for pin in self.pins]
         self.pin_factor = np.array([x.oil_density * x.hydraulic_area ** 3 / (2 * x.discharge_coefficient ** 2)
                                     if x else 0.0 for x in o])
         self.mu = np.array([x.friction if x else 0.0 for x in o])
@@ -142,6 +143,7 @@ class _Model:
         self.energy0 = 0.5 * float(self.m @ y0[6:] ** 2) - self.g * float(self.m[0] * y0[0] + self.m[3:] @ y0[3:6])
         self.guess = np.zeros(6)
         self.eye = np.eye(6)
+        self._switching = (None, None)
         # modes: tyre in contact, bottom stop engaged, top-out stop engaged (a paper tyre is always in contact,
         # or, with sequential touchdown, pushes only until it has met the runway: then it is "latched")
         self.contact = np.ones(3, dtype=bool)
@@ -203,7 +205,8 @@ class _Model:
             compression = self.orifice.copy()
             for i, pin in enumerate(self.pins):
                 if pin is not None:  # held at its end values outside its table
-                    area = float(pin(np.clip(rd[i], pin.x[0], pin.x[-1])))
+                    lo, hi = self.pin_ends[i]
+                    area = float(pin(min(max(float(rd[i]), lo), hi)))
                     compression[i] = self.pin_factor[i] / area ** 2
             orifice = np.where(rv >= 0.0, compression * rv ** 2, -self.rebound * rv ** 2)
             friction = self.mu * np.abs(gas) * np.tanh(rv / self.v_eps)
@@ -213,6 +216,12 @@ class _Model:
 
     def switching(self, y):
         """Switching functions of the modes (positive: tyre in contact, stop engaged), shape (9,)."""
+        key = y.tobytes()  # the nine event functions ask for the same state in turn
+        if key != self._switching[0]:
+            self._switching = (key, self._switching_functions(y))
+        return self._switching[1]
+
+    def _switching_functions(self, y):
         q, qd = y[:6], y[6:12]
         delta = q[3:] - self.runway
         rd, rv = self.B @ q, self.B @ qd
