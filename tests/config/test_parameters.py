@@ -25,9 +25,10 @@ IDS = [p.path for p in PARAMETERS]
 
 @pytest.fixture(scope="module")
 def config():
-    # every table given: an oleo-pneumatic active design, an aircraft with limits, the physical model; the nose
+    # every table given: an oleo-pneumatic active design, an aircraft with limits, the physical model at a forward
+    # speed (its wheels roll); the nose
     # (each parameter's first path) without its metering pin, which replaces orifice_area in compression
-    scenario = dataclasses.replace(load_scenario("three-point"), model="physical", duration=1.0)
+    scenario = dataclasses.replace(load_scenario("three-point"), model="physical", duration=1.0, forward_speed=60.0)
     design = load_design("oleo-ba2")
     design = dataclasses.replace(design, nose=dataclasses.replace(
         design.nose, oleo=dataclasses.replace(design.nose.oleo, metering_pin=None)))
@@ -48,7 +49,7 @@ def _packed(config):
 def _changed(config, p):
     """``config`` with ``p`` (at its first path) set to another accepted value, and that value."""
     path = _one_path(p)
-    if p.name in config.aircraft.derived:  # given by its tyres table: change it on an aircraft without one
+    if p.keys[0] in config.aircraft.derived:  # given by its tyres table: change it on an aircraft without one
         config = dataclasses.replace(config, aircraft=dataclasses.replace(config.aircraft, tyres=None))
     old = get_value(config, path)
     candidates = [old * 1.01, old * 0.99] if math.isfinite(old) and old != 0 else []

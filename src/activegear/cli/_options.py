@@ -28,8 +28,10 @@ model_options = (
                  help="Override (physical model): lift falls to --lift-end over this time [s]; inf: lift stays equal to weight."),
     click.option("--lift-end", type=float, help="Override (physical model): lift left after the decay, fraction of the weight."),
     click.option("--lift-start", type=float, help="Override (physical model): lift at touchdown, fraction of the weight."),
+    click.option("--forward-speed", type=float,
+                 help="Override (physical model): forward ground speed at touchdown [m/s]; the wheels spin up."),
 )
-MODEL_KEYS = ("model", "lift_decay_time", "lift_end", "lift_start")
+MODEL_KEYS = ("model", "lift_decay_time", "lift_end", "lift_start", "forward_speed")
 
 
 def with_model_options(f):

@@ -16,7 +16,7 @@ import re
 import reprlib
 import unicodedata
 from dataclasses import MISSING as _MISSING
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, field, fields, make_dataclass, replace
 from typing import Any, ClassVar
 
 from activegear.constants import ATMOSPHERIC_PRESSURE
@@ -364,6 +364,41 @@ class TyreDamping(_ThreeGears):
     right: float = _f("N·s/m", "nonnegative", default=0.0)
 
 
+def _gear_table(name: str, unit: str, rule: str, doc: str, check=None) -> type:
+    """A table of one value per gear [``unit``], each passing ``rule``, unset (NaN) by default."""
+    namespace = {"__doc__": doc, "__module__": __name__}
+    if check is not None:
+        namespace["_cross_check"] = check
+    return make_dataclass(name, [(g, float, _f(unit, rule, default=math.nan)) for g in GEARS], bases=(_ThreeGears,),
+                          frozen=True, namespace=namespace)
+
+
+def _whole_wheels(self) -> list[str]:
+    return [f".{g} = {v:g}: must be a whole number" for g, v in zip(GEARS, self.as_tuple())
+            if math.isfinite(v) and v != int(v)]
+
+
+# The wheels and the gears' fore-aft flexibility (physical model with a forward speed, SPEC §8)
+WheelCount = _gear_table("WheelCount", "1", "positive", "Wheels on each gear (whole numbers).", _whole_wheels)
+WheelInertia = _gear_table("WheelInertia", "kg·m²", "positive", "Polar moment of inertia of one wheel of each gear "
+                           "[kg·m²]: tyre, wheel and the brake's rotating parts.")
+RollingRadius = _gear_table("RollingRadius", "m", "positive", "Rolling radius of each gear's tyres [m].")
+ForeAftStiffness = _gear_table("ForeAftStiffness", "N/m", "positive", "Fore-aft bending stiffness of each gear at its "
+                               "axle [N/m].")
+ForeAftDamping = _gear_table("ForeAftDamping", "N·s/m", "nonnegative", "Fore-aft bending damping of each gear at its "
+                             "axle [N·s/m].")
+ForeAftMass = _gear_table("ForeAftMass", "kg", "positive", "Effective mass of each gear moving fore-aft with its "
+                          "axle [kg].")
+#: the aircraft fields a forward speed needs, each a table of one value per gear
+ROLLING_FIELDS = ("wheels", "wheel_inertia", "rolling_radius", "fore_aft_stiffness", "fore_aft_damping",
+                  "fore_aft_mass")
+
+
+def _rolling(column: str) -> dict:
+    """A per-gear parameter of the rolling wheels: in the model only with a forward speed (``applies="rolling"``)."""
+    return _model(column, fill=1.0, applies="rolling")
+
+
 @dataclass(frozen=True)
 class GearStrokes(_ThreeGears):
     """Stroke the airframe leaves each gear's strut [m]."""
@@ -493,6 +528,21 @@ class Aircraft(_Checked):
                                  default=None)
     tyre_damping: TyreDamping = _table(TyreDamping, "Tyre damping of each gear, N·s/m (physical model).",
                                        default=TyreDamping(), model=_model("tyre_damping", applies="physical"))
+    wheels: WheelCount = _table(WheelCount, "Wheels on each gear, with a forward speed; with a `tyres` table, "
+                                "its wheels.", default=WheelCount(), unit="1", model=_rolling("wheels"))
+    wheel_inertia: WheelInertia = _table(WheelInertia, "Polar moment of inertia of one wheel, kg·m², with a forward "
+                                         "speed.", default=WheelInertia(), unit="kg·m²", model=_rolling("wheel_inertia"))
+    rolling_radius: RollingRadius = _table(RollingRadius, "Rolling radius of the tyres, m, with a forward speed.",
+                                           default=RollingRadius(), unit="m", model=_rolling("rolling_radius"))
+    fore_aft_stiffness: ForeAftStiffness = _table(ForeAftStiffness, "Fore-aft bending stiffness of the gear at its "
+                                                  "axle, N/m, with a forward speed.", default=ForeAftStiffness(),
+                                                  unit="N/m", model=_rolling("fore_aft_stiffness"))
+    fore_aft_damping: ForeAftDamping = _table(ForeAftDamping, "Fore-aft bending damping of the gear at its axle, "
+                                              "N·s/m, with a forward speed.", default=ForeAftDamping(), unit="N·s/m",
+                                              model=_rolling("fore_aft_damping"))
+    fore_aft_mass: ForeAftMass = _table(ForeAftMass, "Effective mass moving fore-aft with the axle, kg, with a "
+                                        "forward speed.", default=ForeAftMass(), unit="kg",
+                                        model=_rolling("fore_aft_mass"))
     landing_mass: float = _f("kg", "positive", "Design landing mass, as the sprung mass of the landing cases "
                              "(certify, droptest).", default=math.nan, model=_CERTIFY)
     takeoff_mass: float = _f("kg", "positive", "Design take-off mass, as the sprung mass (certify).",
@@ -503,11 +553,12 @@ class Aircraft(_Checked):
                                    default=None, model=_CERTIFY)
 
     between_fields = ("`takeoff_mass` >= `landing_mass` where both are given.",
-                      "Either `tyre_stiffness` or `tyres`.")
+                      "Either `tyre_stiffness` or `tyres`; either `wheels` or `tyres`.")
 
     def __post_init__(self):
         if self.tyres is not None:  # the stiffness of the tyres' law, for every reader of tyre_stiffness
             object.__setattr__(self, "tyre_stiffness", PerGear(*(t.stiffness for t in self.tyres.as_tuple())))
+            object.__setattr__(self, "wheels", WheelCount(*(t.wheels for t in self.tyres.as_tuple())))
 
     @classmethod
     def _required(cls, data: dict) -> dict[str, str]:
@@ -515,12 +566,13 @@ class Aircraft(_Checked):
 
     @property
     def derived(self) -> tuple[str, ...]:
-        return () if self.tyres is None else ("tyre_stiffness",)
+        return () if self.tyres is None else ("tyre_stiffness", "wheels")
 
     @classmethod
     def _conflicts(cls, data: dict) -> list[str]:
-        return [".tyres: give either tyre_stiffness or tyres, not both"] if data.get("tyres") is not None and \
-            data.get("tyre_stiffness") is not None else []
+        tyres = data.get("tyres") is not None
+        return [f".tyres: give either {name} or tyres, not both" for name in ("tyre_stiffness", "wheels")
+                if tyres and data.get(name) is not None]
 
     def _cross_check(self) -> list[str]:
         if self.takeoff_mass < self.landing_mass:  # False where either is unset (NaN)
@@ -806,6 +858,14 @@ class Scenario(_Checked):
                            "1: lift equals weight (SPEC §7).", default=1.0, at_most=1.0, model=_model("lift_start"))
     seat_x: float = _f("m", "finite", "Comfort measured this far ahead of the centre of gravity.", default=0.0,
                        model=_model("seat_x"))
+    forward_speed: float = _f("m/s", "nonnegative", "Forward ground speed at touchdown (physical model): the wheels "
+                              "spin up from rest against the tyres' friction; 0: no wheel rotation, no drag.",
+                              default=0.0, at_most=150.0, model=_model("forward_speed"))
+    tyre_friction: float = _f("1", "nonnegative", "Friction coefficient of the tyres on the runway in a full skid "
+                              "[μ_max], at most 1; the friction law holds it to 0.8 (14 CFR §25.473(e)).",
+                              default=0.8, at_most=1.0, model=_model("tyre_friction"))
+    skid_velocity: float = _f("m/s", "positive", "Skid velocity at which the friction reaches tanh(1) = 76 % of "
+                              "μ_max [v_μ].", default=3.0, model=_model("skid_velocity", fill=1.0))
     description: str = _str("Free text.", default="", multiline=True)
 
     @property
@@ -822,13 +882,18 @@ class Scenario(_Checked):
     def physical(self) -> bool:
         return self.model == "physical"
 
+    @property
+    def rolling(self) -> bool:
+        """The wheels roll: a forward speed in the physical model (SPEC §8)."""
+        return self.physical and self.forward_speed > 0.0
+
     def _cross_check(self) -> list[str]:
         problems = []
         longest = _limit(Scenario, "duration", "at_most")
         if self.duration > longest:
             problems.append(Violation(".duration", self.duration, f"must be <= {longest:g} s",
                                       "{path} = {value:g} s: {expected}"))
-        for name in ("lift_end", "lift_start"):  # lift not exceeding weight (CS-25 / 14 CFR §25.473(b))
+        for name in ("lift_end", "lift_start", "tyre_friction", "forward_speed"):  # lift not exceeding weight (§25.473(b))
             most = _limit(Scenario, name, "at_most")
             if getattr(self, name) > most:
                 problems.append(Violation(f".{name}", getattr(self, name), f"must be <= {most:g}",

@@ -189,6 +189,29 @@ def actuator_force(c1, c2, limit, l):
     return clip(f, limit), slope
 
 
+#: The largest tyre-runway friction coefficient a landing case needs (14 CFR / CS 25.473(e)).
+FRICTION_CAP = 0.8
+
+
+@njit(**_JIT)
+def tyre_drag(mu_max, skid_scale, vertical, skid):
+    """Tyre drag ``D = μ·V`` [N], positive aft, and the power the skid dissipates ``D·v_s`` [W] (SPEC §8).
+
+    ``μ = min(μ_max, 0.8)·tanh(v_s/v_μ)`` of the skid velocity ``v_s = V_x − ω·r`` [m/s] (the
+    contact patch's speed over the runway, positive while the wheel turns slower than it rolls):
+    the friction grows with the skid, in proportion at first (a slip stiffness ``μ_max·V_x/v_μ``
+    per unit slip ratio), and saturates at the full-skid coefficient ``μ_max``. The cap of 0.8 is
+    14 CFR §25.473(e)'s, which lets the coefficient depend on the skid velocity and the tyre
+    pressure; 0.8 is also the mean maximum friction coefficient NASA TR R-20 (Sawyer and Kolnick,
+    1959) measured on dry concrete and asphalt, with no effect of speed. ``v_μ`` [m/s] is the
+    skid velocity at which the friction reaches tanh(1) = 76 % of ``μ_max``; ``vertical`` the
+    tyre's vertical load ``V`` [N].
+    """
+    mu = min(mu_max, FRICTION_CAP) * math.tanh(skid / skid_scale)
+    drag = mu * vertical
+    return drag, drag * skid
+
+
 @njit(**_JIT)
 def lift_factor(t, decay_time, start, end):
     """``λ(t) = λ_end + (λ_start − λ_end)·max(0, 1 − t/T_decay)``: lift as a fraction of the weight at ``t`` [s] (SPEC §7)."""

@@ -10,13 +10,14 @@ of SPEC §1–§3: ``q = [z, θ, φ, z1, z2, z3]``, z positive down, strut trave
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from activegear.config.parameters import kernel_columns
-from activegear.config.schema import Actuator, Aircraft, Design, Scenario
+from activegear.config.schema import GEARS, ROLLING_FIELDS, Actuator, Aircraft, Design, Scenario
 from activegear.constants import ATMOSPHERIC_PRESSURE, GRAVITY
 from activegear.errors import ConfigError, Violation
 from activegear.model.aircraft import body_mass, kinematic_matrix
@@ -108,6 +109,8 @@ class TouchdownModel:
         first touches, then stays in contact).
     physical : bool
         The physical touchdown (SPEC §7): gravity, lift decay, unilateral tyres, strut limits.
+    rolling : bool
+        The physical touchdown at a forward speed (SPEC §8): the wheels spin up, the gears bend fore-aft.
     gravity : float
         [m/s²]; 0 in the paper's model.
     lift_weight : float
@@ -156,6 +159,7 @@ class TouchdownModel:
     runway: np.ndarray
     sequential: bool
     physical: bool
+    rolling: bool
     gravity: float
     lift_weight: float
     stop_stiffness: np.ndarray
@@ -209,7 +213,9 @@ class TouchdownModel:
         mass = body_mass(aircraft, scenario.mass_factor)
         g, a, active, oleo = arrays.gear, arrays.actuator, arrays.active, arrays.oleo
         if not scenario.physical:
-            _paper_model_check(arrays)
+            _paper_model_check(arrays, scenario)
+        if scenario.rolling:
+            _rolling_check(aircraft)
         qc, c1, c2 = actuator_coefficients(active, a["ka"], a["kb"], a["cd"], a["w"], a["rho"], g["psh"], g["psl"])
         y0, gaps, runway = initial_state(B, scenario)
         columns = parameter_columns(aircraft, scenario, arrays)
@@ -243,7 +249,7 @@ class TouchdownModel:
             active=active, qc=qc, c1=c1, c2=c2, valve_limit=valve_limit,
             y0=np.tile(y0, (n, 1)), tyre_gap=gaps, runway=runway,
             sequential=scenario.touchdown == "sequential" and not scenario.physical,
-            physical=scenario.physical, gravity=gravity, lift_weight=total_mass * gravity,
+            physical=scenario.physical, rolling=scenario.rolling, gravity=gravity, lift_weight=total_mass * gravity,
             stop_stiffness=stop, top_out_stiffness=top, top_out_preload=preload, top_out_damping=top_damping,
             oleo=oleo, orifice=orifice, rebound_orifice=rebound, pin=pin, pin_coefficient=pin_coefficient,
             pressure_drop=np.where(active, g["psh"] - g["psl"], 0.0), energy0=np.full(n, energy0),
@@ -354,7 +360,7 @@ def parameter_columns(aircraft: Aircraft, scenario: Scenario, arrays: DesignArra
     parameter does not apply (``applies``: the gear has no oleo strut, no actuator; the
     model is the paper's) it holds its ``fill`` value.
     """
-    where = {"oleo": arrays.oleo, "active": arrays.active, "physical": scenario.physical}
+    where = {"oleo": arrays.oleo, "active": arrays.active, "physical": scenario.physical, "rolling": scenario.rolling}
     out = {}
     for p in kernel_columns():
         if p.kind == "design":
@@ -385,13 +391,23 @@ def _pins(arrays: DesignArrays) -> tuple[np.ndarray, np.ndarray]:
     return pin, coefficient
 
 
-def _paper_model_check(arrays: DesignArrays) -> None:
-    """The paper's model has no stroke limits and no oleo struts (SPEC §7): say so rather than ignore them."""
+def _paper_model_check(arrays: DesignArrays, scenario: Scenario) -> None:
+    """The paper's model has no stroke limits, no oleo struts and no forward speed (SPEC §7, §8): say so rather than
+    ignore them."""
     what = ("an oleo-pneumatic strut" if arrays.oleo.any()
-            else "a strut stroke limit" if np.isfinite(arrays.gear["stroke"]).any() else None)
+            else "a strut stroke limit" if np.isfinite(arrays.gear["stroke"]).any()
+            else "a forward speed" if scenario.forward_speed > 0.0 else None)
     if what is not None:
         raise ConfigError(Violation.of_argument("model", "paper", f"{what} needs the physical model",
                                                 '{expected} (scenario model = "physical"{flag[model]:, %s physical})'))
+
+
+def _rolling_check(aircraft: Aircraft) -> None:
+    """A forward speed spins the wheels and bends the gears fore-aft: every gear needs their parameters (SPEC §8)."""
+    missing = [f"aircraft.{name}.{gear}" for name in ROLLING_FIELDS
+               for gear, value in zip(GEARS, getattr(aircraft, name).as_tuple()) if math.isnan(value)]
+    if missing:
+        raise ConfigError([f"{path}: missing (a forward speed spins the wheels and bends the gears)" for path in missing])
 
 
 def natural_frequencies(aircraft: Aircraft, design: Design, mass_factor: float = 1.0):

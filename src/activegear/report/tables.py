@@ -38,13 +38,15 @@ def measures_rich_table(resp):
 def engineering_rich_table(resp):
     """rich Table of the engineering measures (:mod:`activegear.signals.engineering`), one column per design."""
     from activegear.signals.engineering import GEAR_NAMES
-    from activegear.signals.engineering import MEASURES as ENGINEERING
+    from activegear.signals.engineering import MEASURES, ROLLING_MEASURES
 
     table = _design_table(f"Engineering measures ({resp.scenario.model} model)", resp.names)
     if resp.raw_max is None:
         return table
     values = resp.engineering()
-    for key, m in ENGINEERING.items():
+    for key, m in {**MEASURES, **ROLLING_MEASURES}.items():
+        if key not in values:  # the rolling wheels' (a forward speed)
+            continue
         rows = [(key, values[key])] if not m.per_gear else [
             (f"{key} {g}", values[key][:, i]) for i, g in enumerate(GEAR_NAMES)]
         for label, column in rows:

@@ -64,6 +64,7 @@ def _build() -> dict[str, Channel]:
         ("active_force", "N", K.C_F, "Actuator force"),
         ("valve_displacement", "m", K.C_L, "Valve displacement"),
         ("flow", "m³/s", K.C_FLOW, "Valve flow"),
+        ("vertical_force", "N", K.C_FT, "Vertical ground load"),  # the tyre's force (SPEC §8: V)
     )
     for name, unit, row, label in per_gear:
         for i, gear in enumerate(GEAR_NAMES):
@@ -80,12 +81,16 @@ def _build() -> dict[str, Channel]:
         ("actuator_work", "J", K.C_WACT, "Work done by the actuators"),
         ("energy_residual", "J", K.C_ERESID, "Energy balance residual"),
         ("lift", "N", K.C_LIFT, "Lift"),
+        ("ground_work", "J", K.C_WGROUND, "Work of the runway on the tyres"),
     )
     for name, unit, row, label in engineering:
         ch.append(Channel(name, unit, row, label=label, engineering=True))
     for name, unit, row, label in (("actuator_power", "W", K.C_POWER, "Hydraulic power"),
                                    ("actuator_energy", "J", K.C_EHYD, "Hydraulic energy"),
-                                   ("tyre_compression", "m", K.C_DELTA, "Tyre compression")):
+                                   ("tyre_compression", "m", K.C_DELTA, "Tyre compression"),
+                                   ("drag_force", "N", K.C_DRAG, "Drag ground load (aft)"),
+                                   ("wheel_speed", "rad/s", K.C_WHEEL, "Wheel speed"),
+                                   ("fore_aft_deflection", "m", K.C_AFT, "Axle fore-aft deflection (aft)")):
         for i, gear in enumerate(GEAR_NAMES):
             ch.append(Channel(f"{name}_{gear}", unit, row + i, label=f"{label}, {gear} gear", engineering=True))
     # the paper's tables: nose gear

@@ -34,6 +34,15 @@ energy_balance_error       no    1       largest energy-balance residual over th
 actuator_power_peak        yes   W       largest hydraulic power ``|Q|·(psh − psl)``
 actuator_energy            yes   J       hydraulic energy ``∫ |Q|·(psh − psl) dt``
 =========================  ====  ======  =====================================================================
+
+With a forward speed (the physical model's rolling wheels, SPEC §8) three more, per gear:
+
+=========================  ====  ======  =====================================================================
+drag_force_peak            yes   N       largest drag load at the ground, aft: the spin-up's
+spring_back_peak           yes   N       largest forward load at the ground: the spring-back's (0: none)
+spin_up_time               yes   s       from the tyre's touchdown to its wheel's spin-up, when the drag first
+                                         falls through zero (inf: not within the record)
+=========================  ====  ======  =====================================================================
 """
 
 from __future__ import annotations
@@ -89,6 +98,12 @@ MEASURES = {m.key: m for m in (
     EngineeringMeasure("actuator_power_peak", "W", True, "Peak hydraulic power", "max", L.C_POWER),
     EngineeringMeasure("actuator_energy", "J", True, "Hydraulic energy", "max", L.C_EHYD),
 )}
+#: the measures of a landing with a forward speed (SPEC §8), beside those of every landing
+ROLLING_MEASURES = {m.key: m for m in (
+    EngineeringMeasure("drag_force_peak", "N", True, "Peak spin-up drag (aft)", "max", L.C_DRAG),
+    EngineeringMeasure("spring_back_peak", "N", True, "Peak spring-back load (forward)"),
+    EngineeringMeasure("spin_up_time", "s", True, "Spin-up time"),
+)}
 
 
 def engineering_measures(resp) -> dict[str, np.ndarray]:
@@ -142,6 +157,10 @@ def engineering_measures(resp) -> dict[str, np.ndarray]:
         "actuator_power_peak": vmax[:, per_gear(L.C_POWER)],
         "actuator_energy": vmax[:, per_gear(L.C_EHYD)],
     }
+    if model.rolling:
+        values.update(drag_force_peak=vmax[:, per_gear(L.C_DRAG)],
+                      spring_back_peak=np.maximum(-vmin[:, per_gear(L.C_DRAG)], 0.0),
+                      spin_up_time=ev[:, L.X_SPUN + np.arange(3)] - ev[:, L.X_TOUCHDOWN + np.arange(3)])
     return _masked(resp, values)
 
 

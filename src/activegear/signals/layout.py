@@ -30,10 +30,14 @@ C_ESPRING = 53  # energy stored in the struts, end stops and tyres
 C_EDISS = 54    # energy dissipated so far (struts, orifices, friction, tyres)
 C_WLIFT = 55    # energy absorbed by lift so far (∫ L ż dt)
 C_WACT = 56     # work done by the actuators so far (-∫ f rv dt)
-C_ERESID = 57   # energy balance residual: E(0) - (kin + pot + spring + dissipated + lift - actuators)
+C_ERESID = 57   # energy balance residual: E(0) + ground work - (kin + pot + spring + dissipated + lift - actuators)
 C_DELTA = 58    # tyre compression (negative: gap to the runway)
 C_LIFT = 61     # lift [N]
-N_CH = 62
+C_DRAG = 62     # drag load at each tyre's contact, positive aft [N] (forward speed, SPEC §8; 0 otherwise)
+C_WHEEL = 65    # wheel speed of each gear [rad/s]
+C_AFT = 68      # fore-aft deflection of each axle, positive aft [m]
+C_WGROUND = 71  # work done on the tyres by the runway's motion relative to the aircraft so far (∫ Σ D·V dt)
+N_CH = 72
 N_CH_PASSIVE = C_F  # channels accumulated for a passive design
 N_CH_ACTIVE = C_FLOW  # channels accumulated for an active design
 
@@ -55,7 +59,9 @@ X_AW_SUM = 31    # 1: sum of a_w² over the comfort window
 X_AW_N = 32      # 1: samples in the comfort window so far
 X_MS = 33        # 1: running mean square of a_w (exponential, time constant MTVV_TIME)
 X_MS_MAX = 34    # 1: its largest value (MTVV²)
-N_EXTRA = 35
+X_SPUN = 35      # 3: first time each wheel has spun up, its drag through zero from aft [s] (inf: never; forward speed)
+X_PREV_DRAG = 38  # 3: drag at the previous sample
+N_EXTRA = 41
 
 # Definitions of the measures the kernel accumulates (SI)
 #: the first compression ends when, having used STROKE_MIN [m] past its stroke at touchdown, the stroke falls

@@ -66,6 +66,16 @@ P_LIFT_T = kernel_column("lift_decay_time")
 P_LIFT_END = kernel_column("lift_end")
 P_LIFT_START = kernel_column("lift_start")
 P_SEAT = kernel_column("seat_x")         # 1: comfort measured this far ahead of the centre of gravity
+# the rolling wheels and the gears' fore-aft bending (SPEC §8)
+P_WHEELS = kernel_column("wheels")
+P_WHEEL_I = kernel_column("wheel_inertia")
+P_ROLL_R = kernel_column("rolling_radius")
+P_AFT_K = kernel_column("fore_aft_stiffness")
+P_AFT_C = kernel_column("fore_aft_damping")
+P_AFT_M = kernel_column("fore_aft_mass")
+P_FORWARD = kernel_column("forward_speed")
+P_MU = kernel_column("tyre_friction")
+P_SKID_V = kernel_column("skid_velocity")
 # the model's quantities derived from the parameters
 P_C1 = _layout.at(3)
 P_C2 = _layout.at(3)
@@ -82,6 +92,7 @@ P_PHI = _layout.at(N_PHI)
 # physical model (SPEC §7) and engineering measures
 P_PHYSICAL = _layout.at(1)   # 1: the physical touchdown
 P_OLEO_ANY = _layout.at(1)   # 1: any oleo-pneumatic strut
+P_ROLLING = _layout.at(1)    # 1: the wheels roll (a forward speed, SPEC §8)
 P_GRAVITY = _layout.at(1)    # 1: [m/s²], 0 in the paper's model
 P_LIFT = _layout.at(1)       # 1: lift acceleration of the body at λ = 1 [m/s²]
 P_KSTOP = _layout.at(3)      # 3: end-stop stiffness
@@ -120,6 +131,12 @@ Q_LIFT = 13    # energy absorbed by lift so far
 Q_ACT = 14     # work done by the actuators so far
 Q_HYD = 15     # 3: hydraulic energy of each actuator so far
 N_Y = 18
+# the rolling wheels (SPEC §8): integrated, with the rows above, only in a landing with a forward speed
+Q_OMEGA = 18   # 3: each gear's wheel speed [rad/s]
+Q_AFT = 21     # 3: each axle's fore-aft deflection, positive aft [m]
+Q_AFT_V = 24   # 3: and its rate [m/s]
+Q_GROUND = 27  # work done on the tyres by the runway's motion relative to the aircraft so far (∫ Σ D·V dt)
+N_Y_ROLLING = 28
 
 # ---------------------------------------------------------------- kinematics workspace rows, filled by the kinematics
 KIN_RD = 0     # 3: strut travel

@@ -18,21 +18,22 @@ from activegear.constants import ATMOSPHERIC_PRESSURE, GRAVITY
 from activegear.model.laws import gas_energy, spring_energy, stop_energy
 from activegear.signals.layout import (
     AW_WINDOW, MTVV_TIME, STROKE_DROP, STROKE_DROP_FRACTION, STROKE_MIN, X_AW_N, X_AW_SUM, X_FIRST, X_MS, X_MS_MAX, X_STROKE0,
+    C_DRAG, X_PREV_DRAG, X_SPUN,
     C_AW, C_AW2, C_DELTA, C_EDISS, C_EHYD, C_EKIN, C_EPOT, C_ERESID, C_ESPRING, C_FS, C_FT, C_L, C_LIFT, C_N,
-    C_POWER, C_RD, C_WACT, C_WLIFT,
+    C_POWER, C_RD, C_WACT, C_WGROUND, C_WLIFT,
 )
 from activegear.sim._columns import (
     LANES, N_WK, P_DP, P_ENERGY0, P_GAS_A, P_GAS_N, P_GAS_P0, P_GAS_V0, P_GRAVITY, P_KS,
     P_KSTOP, P_KT, P_MASS, P_OLEO, P_QC, P_RUNWAY, P_SEAT, P_STROKE, P_TOPOUT, P_TOPOUT_K, P_WK_A, P_WK_B, P_WK_C, P_WK_D, Q_ACT,
     Q_DISS, Q_HYD, Q_LIFT, X_AIRBORNE, X_BOTTOM, X_FMAX, X_PHASE, X_PREV_FS, X_PREV_RD, X_SMAX, X_TOUCHDOWN,
-    X_TOUCHED, X_WORK,
+    X_TOUCHED, X_WORK, P_AFT_K, P_AFT_M, P_WHEEL_I, P_WHEELS, Q_AFT, Q_AFT_V, Q_GROUND, Q_OMEGA,
 )
 from activegear.sim._rhs import lift_acceleration
 
 
 #: A hash of the sources this module's compiled code depends on (see ``_stamp``): numba's cache of
 #: this file is renewed only when this file changes. ``python -m activegear.sim._stamp --write``.
-SOURCES_STAMP = "88bca3a31112cd12"
+SOURCES_STAMP = "28ab2d6ba6b4b4ec"
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -112,6 +113,44 @@ def engineering_channels(P, Y, LATCH, DY, AUX, XF, FILTER, t, m, unilateral, ole
         AUX[C_ERESID * LANES + j] = P[P_ENERGY0 * LANES + j] - (kinetic + potential + spring + dissipated + lift
                                                                  - actuators)
         AUX[C_LIFT * LANES + j] = lift_acceleration(P, j, t) * P[P_MASS * LANES + j]
+
+
+@njit(cache=True, error_model="numpy")
+def rolling_energy(P, Y, AUX, m):
+    """Add the wheels' spin, the axles' fore-aft motion and bending and the runway's work to the energy balance.
+
+    After :func:`engineering_channels`, in a landing with a forward speed (SPEC §8): in the
+    aircraft's frame the runway moves aft at the forward speed, so the tyres' drag does the work
+    ``∫ Σ D·V_x dt`` on the aircraft that the wheels, the bending and the skid take up.
+    """
+    for j in range(m):
+        kinetic = 0.0
+        spring = 0.0
+        for i in range(3):
+            omega, xd = Y[(Q_OMEGA + i) * LANES + j], Y[(Q_AFT_V + i) * LANES + j]
+            kinetic += (spring_energy(P[(P_WHEELS + i) * LANES + j] * P[(P_WHEEL_I + i) * LANES + j], omega)
+                        + spring_energy(P[(P_AFT_M + i) * LANES + j], xd))
+            spring += spring_energy(P[(P_AFT_K + i) * LANES + j], Y[(Q_AFT + i) * LANES + j])
+        ground = Y[Q_GROUND * LANES + j]
+        AUX[C_EKIN * LANES + j] += kinetic
+        AUX[C_ESPRING * LANES + j] += spring
+        AUX[C_WGROUND * LANES + j] = ground
+        AUX[C_ERESID * LANES + j] += ground - kinetic - spring
+
+
+@njit(cache=True, error_model="numpy")
+def rolling_events(AUX, EXTRA, t, dt, s, m):
+    """The time each wheel has spun up: its drag's first fall through zero from aft (the skid velocity's), between
+    samples by linear interpolation; after :func:`events`, in a landing with a forward speed."""
+    for j in range(m):
+        for i in range(3):
+            drag = AUX[(C_DRAG + i) * LANES + j]
+            before = EXTRA[(X_PREV_DRAG + i) * LANES + j]
+            if s == 0:
+                EXTRA[(X_SPUN + i) * LANES + j] = math.inf
+            elif before > 0.0 and drag <= 0.0 and EXTRA[(X_SPUN + i) * LANES + j] == math.inf:
+                EXTRA[(X_SPUN + i) * LANES + j] = t - dt * drag / (drag - before)
+            EXTRA[(X_PREV_DRAG + i) * LANES + j] = drag
 
 
 @njit(cache=True, error_model="numpy")

@@ -29,17 +29,17 @@ from activegear.errors import Status
 from activegear.signals.layout import C_ENGINEERING, C_N, N_CH, N_CH_ACTIVE, N_CH_PASSIVE
 from activegear.sim._cost import partial_cost as _partial_cost
 from activegear.sim._columns import (
-    LANES, N_EXTRA, N_PARAM, N_PHI, N_Q, N_WK, N_Y, P_ACTIVE, P_BOUND, P_EXACT, P_OLEO_ANY, P_PHI,
-    P_PHYSICAL, P_RUNWAY, P_UNILATERAL, Q_DISS, X_BOTTOM, X_PREV_PD, X_TOUCHDOWN,
+    LANES, N_EXTRA, N_PARAM, N_PHI, N_Q, N_WK, N_Y, N_Y_ROLLING, P_ACTIVE, P_BOUND, P_EXACT, P_OLEO_ANY, P_PHI,
+    P_PHYSICAL, P_ROLLING, P_RUNWAY, P_UNILATERAL, Q_DISS, X_BOTTOM, X_PREV_PD, X_TOUCHDOWN,
 )
-from activegear.sim._engineering import engineering_channels, events
+from activegear.sim._engineering import engineering_channels, events, rolling_energy, rolling_events
 from activegear.sim._rhs import WORK_FAIL, WORK_FILTER, rhs, workspace
 
 __all__ = ["LANES", "N_EXTRA", "N_PARAM", "N_PHI", "simulate_batch"]
 
 #: A hash of the sources this module's compiled code depends on (see ``_stamp``): numba's cache of
 #: this file is renewed only when this file changes. ``python -m activegear.sim._stamp --write``.
-SOURCES_STAMP = "301940877d127f9e"
+SOURCES_STAMP = "b767981f889d74c2"
 
 BOUND_ANGLE = 1.0   # rad
 #: Samples between two checks of the partial cost against a row's bound.
@@ -198,7 +198,7 @@ def _start(rows, params, y0, nsub, dt_sample, lanes, ROW, LSTATUS, LEND):
         i = rows[j]
         for r in range(N_PARAM):
             P[r * LANES + j] = params[i, r]
-        for k in range(N_Y):
+        for k in range(N_Y_ROLLING):  # the wheels start at rest, the axles undeflected
             Y[k * LANES + j] = y0[i, k] if k < N_Q else 0.0
         for k in range(3):
             LW[k * LANES + j] = 0.0
@@ -243,14 +243,16 @@ def _run_group(rows, params, y0, nsub, n_samples, dt_sample, record_every, level
     unilateral = params[first, P_UNILATERAL] > 0.0
     physical = params[first, P_PHYSICAL] > 0.0
     oleo = params[first, P_OLEO_ANY] > 0.0
+    rolling = params[first, P_ROLLING] > 0.0
     n_std = N_CH_ACTIVE if active else N_CH_PASSIVE
     full = level >= ENGINEERING_ALL
-    ny = N_Y if full else N_Q
+    # the wheels' rows lie past the energy integrals: a rolling landing integrates them all
+    ny = N_Y_ROLLING if rolling else (N_Y if full else N_Q)
     stoppable = False
     for j in range(m):
         stoppable = stoppable or bound[rows[j]] < math.inf
     FAIL, FILTER = work[WORK_FAIL], work[WORK_FILTER]
-    kind, lane = (active, unilateral, physical, oleo, full), (LW, LATCH, STEP)
+    kind, lane = (active, unilateral, physical, oleo, full, rolling), (LW, LATCH, STEP)
     for s in range(n_samples + 1):
         t = s * dt_sample
         FAIL[:m] = 0.0
@@ -273,7 +275,11 @@ def _run_group(rows, params, y0, nsub, n_samples, dt_sample, record_every, level
                     Y[Q_DISS * LANES + j] += 0.0 if s == 0 else 0.5 * dt_sample * (EXTRA[X_PREV_PD * LANES + j] + pd)
                     EXTRA[X_PREV_PD * LANES + j] = pd
             engineering_channels(P, Y, LATCH, DY1, AUX, XF, FILTER, t, m, unilateral, oleo)
+            if rolling:
+                rolling_energy(P, Y, AUX, m)
             events(P, AUX, EXTRA, t, dt_sample, s, m)
+            if rolling:
+                rolling_events(AUX, EXTRA, t, dt_sample, s, m)
             _extremes(AUX, 0, n_std, VMAX, VMIN, m)
             _extremes(AUX, C_ENGINEERING, N_CH, VMAX, VMIN, m)
             bad += _accumulate(AUX, C_ENGINEERING, N_CH, t, w, SUMSQ, PEAK, ITAE, TOTAL, FAIL, m)
@@ -342,14 +348,15 @@ def _run_group(rows, params, y0, nsub, n_samples, dt_sample, record_every, level
 @njit(cache=True, error_model="numpy")
 def _buffers():
     """One thread's lane arrays (all flat, row stride LANES)."""
-    lanes = (np.zeros(N_PARAM * LANES), np.zeros(N_Y * LANES), np.zeros(3 * LANES), np.zeros(3 * LANES),
-             np.zeros(N_Y * LANES), np.zeros(N_CH * LANES), np.zeros(N_CH * LANES), np.zeros(N_CH * LANES),
+    lanes = (np.zeros(N_PARAM * LANES), np.zeros(N_Y_ROLLING * LANES), np.zeros(3 * LANES), np.zeros(3 * LANES),
+             np.zeros(N_Y_ROLLING * LANES), np.zeros(N_CH * LANES), np.zeros(N_CH * LANES), np.zeros(N_CH * LANES),
              np.zeros(N_CH * LANES), np.zeros(N_CH * LANES), np.zeros(N_CH * LANES), np.zeros(N_WK * LANES),
              np.zeros(N_EXTRA * LANES), np.zeros(LANES), np.zeros(LANES))
     row = np.zeros(LANES, dtype=np.int64)
     lane_status = np.zeros(LANES, dtype=np.int64)
     lane_end = np.zeros(LANES, dtype=np.int64)
-    return (lanes, np.zeros(N_Y * LANES), np.zeros(N_Y * LANES), np.zeros(N_Y * LANES), np.zeros(N_Y * LANES),
+    return (lanes, np.zeros(N_Y_ROLLING * LANES), np.zeros(N_Y_ROLLING * LANES), np.zeros(N_Y_ROLLING * LANES),
+            np.zeros(N_Y_ROLLING * LANES),
             np.zeros(LANES), row, lane_status, lane_end, workspace())
 
 

@@ -18,7 +18,9 @@ from typing import NamedTuple
 from activegear.config.parameters import kernel_columns
 from activegear.errors import Status
 from activegear.model import TouchdownModel
+from activegear.model.laws import FRICTION_CAP
 from activegear.model.linear import eigenvalues
+from activegear.model.oleo import static_strut_loads
 from activegear.signals.comfort import wk_discrete
 from activegear.sim import _columns as col
 
@@ -88,7 +90,7 @@ def _pack(model: TouchdownModel, sample_dt: float, max_substeps: int):
     _physical_columns(P, model, sample_dt)
     exact = _exact_rows(P, model, sample_dt)
     # a row stepped exactly needs no substeps at any stiffness (h = inf)
-    h = step_limit(model, rows=~exact)
+    h = np.minimum(step_limit(model, rows=~exact), wheel_step_limit(model))
     with np.errstate(divide="ignore", invalid="ignore"):
         need = np.ceil(sample_dt / h)
     nsub = np.where(np.isfinite(need), np.maximum(need, 1), np.inf)
@@ -110,6 +112,7 @@ def _physical_columns(P, model: TouchdownModel, sample_dt: float) -> None:
     oleo = model.oleo
     P[:, col.P_PHYSICAL] = 1.0 if model.physical else 0.0
     P[:, col.P_OLEO_ANY] = oleo.any(axis=1)
+    P[:, col.P_ROLLING] = 1.0 if model.rolling else 0.0
     P[:, col.P_GRAVITY] = model.gravity
     P[:, col.P_LIFT] = model.lift_weight / model.mass[0]
     P[:, col.P_KSTOP:col.P_KSTOP + 3] = np.where(np.isfinite(model.stroke) | oleo, model.stop_stiffness, 0.0)
@@ -195,6 +198,28 @@ def step_limit(model: TouchdownModel, rows: np.ndarray | None = None) -> np.ndar
                 factor = np.where(model.oleo.any(axis=1), STOP_STEP_FACTOR, STEP_FACTOR)[ok]
                 h[ok] = np.minimum(h[ok], factor / np.maximum(np.abs(eigenvalues(A_stiff[ok])), 1e-300).max(axis=1))
     return np.where(np.isnan(h), 0.0, h)  # eigenvalues that failed: no step is safe
+
+
+def wheel_step_limit(model: TouchdownModel) -> np.ndarray:
+    """Largest RK4 step [s] of the rolling wheels (SPEC §8), shape (n,); ``inf`` without a forward speed.
+
+    As a wheel reaches the rolling speed its skid velocity goes through zero, where the
+    friction law is steepest: ``dD/dv_s = μ·V/v_μ``. Through the wheel (``r²/(wheels·I)``) and the
+    axle's fore-aft mass (``1/m_x``) that slope is a rate ``μ·V/v_μ·(r²/(wheels·I) + 1/m_x)`` [1/s],
+    to which the bending mode adds ``c_x/m_x + sqrt(k_x/m_x)``; the step keeps ``STEP_FACTOR``
+    over its sum. The vertical load ``V`` is bounded by the gear's static load plus what the tyre
+    alone would take arresting the gear's static share of the mass at the sink speed,
+    ``v·sqrt(k_t·m)``: more than the gear sees, since the strut is softer than the tyre.
+    """
+    n = len(model)
+    if not model.rolling:
+        return np.full(n, np.inf)
+    loads = np.array(static_strut_loads(model.aircraft, model.scenario.mass_factor)) + model.mass[3:] * model.gravity
+    bound = loads + model.scenario.sink_speed * np.sqrt(model.tyre_stiffness * loads / model.gravity)
+    slope = min(model.tyre_friction, FRICTION_CAP) / model.skid_velocity * bound
+    rate = (slope * (model.rolling_radius ** 2 / (model.wheels * model.wheel_inertia) + 1.0 / model.fore_aft_mass)
+            + model.fore_aft_damping / model.fore_aft_mass + np.sqrt(model.fore_aft_stiffness / model.fore_aft_mass))
+    return np.full(n, STEP_FACTOR / rate.max())
 
 
 def _linearisation_valve(model: TouchdownModel) -> np.ndarray:

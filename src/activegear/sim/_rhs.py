@@ -32,20 +32,23 @@ from numba import njit
 from activegear.constants import ATMOSPHERIC_PRESSURE
 from activegear.model.laws import (
     actuator_force, bottom_stop_force, clip, damper_power, friction_force, gas_force, lift_factor, linear_strut_force,
-    hermite, linear_tyre_force, orifice_force, top_out_force, tyre_force,
+    hermite, linear_tyre_force, orifice_force, top_out_force, tyre_drag, tyre_force,
 )
-from activegear.signals.layout import C_F, C_FLOW, C_FS, C_FT, C_L, C_Q, C_QD, C_QDD, C_RA, C_RD, C_RV
+from activegear.signals.layout import (
+    C_AFT, C_DRAG, C_F, C_FLOW, C_FS, C_FT, C_L, C_Q, C_QD, C_QDD, C_RA, C_RD, C_RV, C_WHEEL,
+)
 from activegear.sim._columns import (
     KIN_FP, KIN_FT, KIN_LIFT, KIN_PD, KIN_RD, KIN_ROWS, KIN_RV, KIN_U, LANES, N_PIN, N_Q, N_WK, P_B, P_C1, P_C2, P_CS,
     P_CT, P_DP, P_FMAX, P_FRICTION, P_FRICTION_V, P_GAS_A, P_GAS_N, P_GAS_P0, P_GAS_V0, P_GRAVITY, P_KAPPA, P_KD,
     P_KI, P_KP, P_KS, P_KSTOP, P_KT, P_LIFT, P_LIFT_END, P_LIFT_START, P_LIFT_T, P_LMAX, P_LOOP, P_MASS, P_MINV,
     P_OLEO, P_ORIFICE, P_PIN_A, P_PIN_D, P_PIN_K, P_PIN_X, P_QC, P_REBOUND, P_RUNWAY, P_STROKE, P_TOPOUT, P_TOPOUT_C, P_TOPOUT_K, Q_ACT, Q_DISS, Q_HYD,
-    Q_LIFT,
+    Q_LIFT, P_AFT_C, P_AFT_K, P_AFT_M, P_FORWARD, P_MU, P_ROLL_R, P_SKID_V, P_WHEEL_I, P_WHEELS, Q_AFT, Q_AFT_V,
+    Q_GROUND, Q_OMEGA,
 )
 
 #: A hash of the sources this module's compiled code depends on (see ``_stamp``): numba's cache of
 #: this file is renewed only when this file changes. ``python -m activegear.sim._stamp --write``.
-SOURCES_STAMP = "953ea6e2d4a7b315"
+SOURCES_STAMP = "5e65f7037ef98714"
 
 NEWTON_MAXIT = 40
 #: Newton passes over all lanes; lanes still searching after them finish one by one.
@@ -457,6 +460,42 @@ def _forces(P, KIN, LW, Y, DY, AUX, m, active, physical, energy, with_aux):
 
 
 @njit(cache=True, error_model="numpy")
+def _rolling(P, Y, KIN, DY, AUX, m, energy, with_aux):
+    """The wheels' spin and the axles' fore-aft motion at the forward speed (SPEC §8), after :func:`_forces`.
+
+    Per gear, with the vertical load ``V`` the tyre force, the skid velocity
+    ``v_s = V_x − ẋ − ω·r`` (the forward speed less the axle's aft rate and the tyre's rim speed)
+    gives the drag ``D`` (``laws.tyre_drag``); ``wheels·I·ω̇ = D·r`` and the axle's effective mass
+    ``m_x·ẍ = D − k_x·x − c_x·ẋ`` against the gear's fore-aft bending. With ``energy`` the skid's and
+    the bending damper's power join the dissipated power and ``Σ D·V_x`` is the runway's work.
+    """
+    for j in range(m):
+        speed = P[P_FORWARD * LANES + j]
+        mu, scale = P[P_MU * LANES + j], P[P_SKID_V * LANES + j]
+        ground = 0.0
+        dissipated = 0.0
+        for i in range(3):
+            omega, x, xd = Y[(Q_OMEGA + i) * LANES + j], Y[(Q_AFT + i) * LANES + j], Y[(Q_AFT_V + i) * LANES + j]
+            radius = P[(P_ROLL_R + i) * LANES + j]
+            drag, skid_power = tyre_drag(mu, scale, KIN[(KIN_FT + i) * LANES + j], speed - xd - omega * radius)
+            bending, bending_power = linear_strut_force(P[(P_AFT_K + i) * LANES + j], P[(P_AFT_C + i) * LANES + j],
+                                                        x, xd)
+            DY[(Q_OMEGA + i) * LANES + j] = drag * radius / (P[(P_WHEELS + i) * LANES + j]
+                                                             * P[(P_WHEEL_I + i) * LANES + j])
+            DY[(Q_AFT + i) * LANES + j] = xd
+            DY[(Q_AFT_V + i) * LANES + j] = (drag - bending) / P[(P_AFT_M + i) * LANES + j]
+            ground += drag * speed
+            dissipated += skid_power + bending_power
+            if with_aux:
+                AUX[(C_DRAG + i) * LANES + j] = drag
+                AUX[(C_WHEEL + i) * LANES + j] = omega
+                AUX[(C_AFT + i) * LANES + j] = x
+        if energy:
+            DY[Q_DISS * LANES + j] += dissipated
+            DY[Q_GROUND * LANES + j] = ground
+
+
+@njit(cache=True, error_model="numpy")
 def _channels(P, Y, KIN, DY, AUX, m):
     """The other channels of ``AUX``: coordinates and their rates, strut travel, rates and forces, flow."""
     for k in range(6):
@@ -482,15 +521,15 @@ def rhs(P, Y, DY, AUX, lane, work, kind, m, time, with_aux):
     holds the warm-start valve displacements and receives the solution; ``LATCH``
     (3 rows) is 1 for a tyre that has met the runway (sequential touchdown of the
     paper's model); ``STEP`` is each lane's RK4 step. ``kind = (active, unilateral,
-    physical, oleo, energy)`` is the group's, the same for every lane (``oleo``: the
-    group has oleo struts). ``DY`` gets the 12 rates of ``[q, q̇]`` and, with
+    physical, oleo, energy, rolling)`` is the group's, the same for every lane (``oleo``: the
+    group has oleo struts; ``rolling``: a forward speed spins the wheels). ``DY`` gets the 12 rates of ``[q, q̇]`` and, with
     ``energy``, the power rows ``Q_*``. ``time = (t0, frac)``: the lanes are at times
     ``t0 + frac·STEP[j]`` (the physical model's lift depends on it). Returns how
     many lanes' algebraic loop failed to converge; they are marked 1 in
     ``work[WORK_FAIL]`` (which is never cleared here).
     """
     LW, LATCH, STEP = lane
-    active, unilateral, physical, oleo, energy = kind
+    active, unilateral, physical, oleo, energy, rolling = kind
     t0, frac = time
     KIN, FAIL = work[WORK_KIN], work[WORK_FAIL]
     if physical:
@@ -514,6 +553,8 @@ def rhs(P, Y, DY, AUX, lane, work, kind, m, time, with_aux):
                 FAIL[j] = 1.0
                 failed += 1
     _forces(P, KIN, LW, Y, DY, AUX, m, active, physical, energy, with_aux)
+    if rolling:
+        _rolling(P, Y, KIN, DY, AUX, m, energy, with_aux)
     if with_aux:
         _channels(P, Y, KIN, DY, AUX, m)
     return failed

@@ -45,6 +45,11 @@ N_STATE = 26  # q, q̇, the W_k filter (8), dissipated energy, lift work, actuat
 _FILTER = slice(12, 20)
 _DISS, _LIFT, _ACT = 20, 21, 22
 _HYD = slice(23, 26)
+#: with a forward speed (SPEC §8) ten more: wheel speeds (3), axle fore-aft deflections (3) and rates (3), ground work
+N_ROLLING = 36
+_OMEGA, _AFT, _AFT_V, _GROUND = slice(26, 29), slice(29, 32), slice(32, 35), 35
+#: 14 CFR §25.473(e): the tyre-runway friction coefficient need not exceed 0.8
+_FRICTION_CAP = 0.8
 #: SPEC §7: an end stop's default stiffness is 100 times the strut's at full extension (an oleo strut's
 #: top-out stop too); an oleo strut's bottom stop ten times its gas spring's at full stroke (metal to metal).
 _STOP_FACTOR = 100.0
@@ -123,6 +128,15 @@ class _Model:
         self.lift_weight = (self.m[0] + self.m[3:].sum()) * self.g
         self.lift_decay_time, self.lift_start, self.lift_end = sc.lift_decay_time, sc.lift_start, sc.lift_end
         self.seat = sc.seat_x
+        # SPEC §8: with a forward speed the wheels spin up and the gears bend fore-aft
+        self.rolling = self.physical and sc.forward_speed > 0.0
+        self.n_state = N_ROLLING if self.rolling else N_STATE
+        self.speed = sc.forward_speed
+        self.mu_max, self.skid_scale = min(sc.tyre_friction, _FRICTION_CAP), sc.skid_velocity
+        self.rotary = np.array(ac.wheels.as_tuple()) * np.array(ac.wheel_inertia.as_tuple())  # wheels·I per gear
+        self.radius = np.array(ac.rolling_radius.as_tuple())
+        self.k_aft, self.c_aft, self.m_aft = (np.array(getattr(ac, f).as_tuple()) for f in
+                                              ("fore_aft_stiffness", "fore_aft_damping", "fore_aft_mass"))
         self.wk = wk_state_space()
         # initial state (SPEC §3, §7)
         y0 = np.zeros(12)
@@ -137,7 +151,7 @@ class _Model:
         else:
             y0[1:3] = math.radians(sc.pitch_deg), math.radians(sc.roll_deg)
             self.runway = np.zeros(3)
-        self.y0 = np.zeros(N_STATE)
+        self.y0 = np.zeros(self.n_state)  # the wheels at rest, the axles undeflected
         self.y0[:12] = y0
         self.energy0 = 0.5 * float(self.m @ y0[6:] ** 2) - self.g * float(self.m[0] * y0[0] + self.m[3:] @ y0[3:6])
         self.guess = np.zeros(6)
@@ -287,16 +301,31 @@ class _Model:
         channels = dict(q=q, qd=qd, qdd=qdd, rd=rd, rv=rv, ra=self.B @ qdd, fs=fs, ft=ft, f=f, l=l, flow=self.qc * l,
                         delta=delta, n=1.0 - qdd[0] / GRAVITY, aw=float(C[0] @ xf + D[0, 0] * u),
                         power=self.qc * np.abs(l) * self.dp, lift=lift)
+        if self.rolling:
+            self.wheels(y, ft, rates, channels)
         return qdd, rates, channels
+
+    def wheels(self, y, ft, rates, channels):
+        """SPEC §8: the tyre's drag ``μ(v_s)·V`` spins the wheel, ``wheels·I·ω̇ = D·r``, and bends the gear aft,
+        ``m_x·ẍ = D − k_x·x − c_x·ẋ``, at the skid velocity ``v_s = V_x − ẋ − ω·r``."""
+        omega, x, xd = y[_OMEGA], y[_AFT], y[_AFT_V]
+        skid = self.speed - xd - omega * self.radius
+        drag = self.mu_max * np.tanh(skid / self.skid_scale) * ft
+        rates.update(omega=drag * self.radius / self.rotary, aft=xd,
+                     aft_v=(drag - self.k_aft * x - self.c_aft * xd) / self.m_aft, ground=self.speed * drag.sum())
+        rates["diss"] += float(drag @ skid + self.c_aft @ xd ** 2)
+        channels.update(drag=drag, wheel=omega, aft=x, ground_work=y[_GROUND])
 
     def rhs(self, t, y):
         qdd, r, _ = self.parts(t, y)
-        dy = np.empty(N_STATE)
+        dy = np.empty(self.n_state)
         dy[:6] = y[6:12]
         dy[6:12] = qdd
         dy[_FILTER] = r["filter"]
         dy[_DISS], dy[_LIFT], dy[_ACT] = r["diss"], r["lift"], r["act"]
         dy[_HYD] = r["hyd"]
+        if self.rolling:
+            dy[_OMEGA], dy[_AFT], dy[_AFT_V], dy[_GROUND] = r["omega"], r["aft"], r["aft_v"], r["ground"]
         return dy
 
     def energies(self, y, channels):
@@ -316,6 +345,9 @@ class _Model:
             spring += 0.5 * float(self.kt @ channels["delta"] ** 2)
         if self.oleo.any():
             spring += float(self.gas_energy(rd).sum())
+        if self.rolling:  # the wheels' spin, the axles' fore-aft motion and the gears' bending
+            kinetic += 0.5 * float(self.rotary @ y[_OMEGA] ** 2 + self.m_aft @ y[_AFT_V] ** 2)
+            spring += 0.5 * float(self.k_aft @ y[_AFT] ** 2)
         return dict(kinetic=kinetic, potential=potential, spring=spring, dissipated=y[_DISS], lift_work=y[_LIFT],
                     actuator_work=y[_ACT], hydraulic=y[_HYD].copy())
 
@@ -350,9 +382,12 @@ def reference_solution(aircraft: Aircraft, scenario: Scenario, design: Design, *
     model = _Model(aircraft, scenario, design)
     n = int(round(scenario.duration * sample_rate))
     t = np.arange(n + 1) / sample_rate
-    scale = np.full(N_STATE, atol)
+    scale = np.full(model.n_state, atol)
     scale[_FILTER] = atol * 1e3
-    scale[20:] = atol * max(1.0, float(model.energy0))  # energies [J]
+    scale[20:N_STATE] = atol * max(1.0, float(model.energy0))  # energies [J]
+    if model.rolling:
+        scale[_OMEGA] = atol * 1e3  # rad/s
+        scale[_GROUND] = atol * max(1.0, float(model.energy0))
     breaks = [t[-1]]
     if model.physical and np.isfinite(model.lift_decay_time) and model.lift_decay_time < t[-1]:
         breaks.insert(0, model.lift_decay_time)
@@ -386,7 +421,7 @@ def reference_solution(aircraft: Aircraft, scenario: Scenario, design: Design, *
         if not sol.success:
             raise RuntimeError(f"reference solver failed: {sol.message}")
         modes = (model.contact.copy(), model.bottom.copy(), model.topout.copy(), model.latched.copy())
-        ys = np.array(sol.y).reshape(N_STATE, -1)
+        ys = np.array(sol.y).reshape(model.n_state, -1)
         if grid.size and grid[0] == t0:
             ys[:, 0] = y0  # the state itself, not the interpolant's rounding of it
         segments.append((np.asarray(sol.t), ys, modes))
@@ -411,7 +446,8 @@ def reference_solution(aircraft: Aircraft, scenario: Scenario, design: Design, *
             samples.append(ch)
     channels = {key: np.array([s[key] for s in samples]) for key in samples[0]}
     e = channels
-    channels["residual"] = float(model.energy0) - (e["kinetic"] + e["potential"] + e["spring"]
+    ground = e.get("ground_work", 0.0)  # the runway's work on the tyres (SPEC §8), with a forward speed
+    channels["residual"] = float(model.energy0) + ground - (e["kinetic"] + e["potential"] + e["spring"]
                                                           + e["dissipated"] + e["lift_work"] - e["actuator_work"])
     return t, channels
 

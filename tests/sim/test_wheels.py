@@ -1,0 +1,184 @@
+"""Spin-up and spring-back (SPEC §8): forward speed, wheels, tyre friction and the gears' fore-aft bending."""
+
+import dataclasses
+import math
+from importlib import resources
+
+import numpy as np
+import pytest
+
+from activegear.cli.app import main
+from activegear.config import load_aircraft, load_design, load_scenario
+from activegear.errors import ConfigError
+from activegear.sim import simulate
+from activegear.sim.reference import reference_solution
+
+GEARS = ("nose", "left", "right")
+#: the kernel against the reference on every new peak (issue 23: 0.5 %)
+PEAK_TOL = 5e-3
+
+
+def rolling(forward_speed=70.0, duration=0.6, **changes):
+    return dataclasses.replace(load_scenario("three-point"), model="physical", duration=duration,
+                               forward_speed=forward_speed, **changes)
+
+
+def channels(resp, name):
+    return np.array([resp.channel(f"{name}_{g}")[0] for g in GEARS])
+
+
+@pytest.fixture(scope="module")
+def a320():
+    return load_aircraft("a320")
+
+
+@pytest.fixture(scope="module")
+def landing(a320):
+    """The physical A320 with its linear struts at 70 m/s, recorded at 10 kHz."""
+    return simulate(a320, rolling(), load_design("passive"), sample_rate=10000.0, output_rate=10000.0)
+
+
+def test_without_friction_the_vertical_loads_are_those_of_the_landing_without_forward_speed(a320):
+    design = load_design("passive")
+    still = simulate(a320, rolling(0.0), design)
+    rolling_free = simulate(a320, rolling(tyre_friction=0.0), design)
+    for name in ("vertical_force", "suspension_force", "gear_displacement"):
+        a, b = channels(still, name), channels(rolling_free, name)
+        assert np.abs(a - b).max() <= 1e-9 * np.abs(a).max()
+    assert np.abs(channels(rolling_free, "drag_force")).max() == 0.0
+    assert np.abs(channels(rolling_free, "wheel_speed")).max() == 0.0
+
+
+def test_the_wheels_angular_momentum_is_the_drag_impulse(a320, landing):
+    """``∫ D·r dt = wheels·I·ω`` at every sample (within 0.1 % of the wheels' final momentum)."""
+    t = landing.t
+    for i, g in enumerate(GEARS):
+        drag, omega = landing.channel(f"drag_force_{g}")[0], landing.channel(f"wheel_speed_{g}")[0]
+        r = a320.rolling_radius.as_tuple()[i]
+        rotary = a320.wheels.as_tuple()[i] * a320.wheel_inertia.as_tuple()[i]
+        impulse = np.concatenate([[0.0], np.cumsum(0.5 * (drag[1:] + drag[:-1]) * np.diff(t))]) * r
+        momentum = rotary * omega
+        assert momentum.max() > 100.0  # the wheels spun up
+        assert np.abs(impulse - momentum).max() <= 1e-3 * np.abs(momentum).max()
+
+
+def test_the_wheels_spin_up_to_the_rolling_speed_and_the_gears_spring_back(a320, landing):
+    for i, g in enumerate(GEARS):
+        drag, omega = landing.channel(f"drag_force_{g}")[0], landing.channel(f"wheel_speed_{g}")[0]
+        vertical = landing.channel(f"vertical_force_{g}")[0]
+        rolling_speed = 70.0 / a320.rolling_radius.as_tuple()[i]
+        late = landing.t > 0.4
+        if (vertical[late] > 0.0).all():  # on the runway (a wheel in the air turns on as it left it)
+            assert abs(omega[late].mean() / rolling_speed - 1.0) < 1e-2  # the spring-back rings about it
+        assert drag.max() > 0.3 * vertical.max()  # spin-up: aft
+        assert drag.min() < -0.1 * drag.max()     # spring-back: forward
+        assert (np.abs(drag) <= 0.8 * vertical + 1e-6).all()  # §25.473(e): μ at most 0.8
+
+
+def test_the_spring_back_frequency_is_that_of_the_gear_on_its_rolling_wheels(a320):
+    """Once the tyre grips, the axle's effective mass carries the wheels' rotary inertia ``wheels·I/r²`` too:
+    the spring-back rings at ``sqrt(k_x/(m_x + wheels·I/r²))``, damped by ``c_x`` (within 2 %)."""
+    resp = simulate(a320, rolling(duration=0.4), load_design("passive"), sample_rate=10000.0, output_rate=10000.0)
+    t = resp.t
+    for i, g in enumerate(GEARS):
+        k, c, m = (getattr(a320, f).as_tuple()[i] for f in ("fore_aft_stiffness", "fore_aft_damping", "fore_aft_mass"))
+        r, n, inertia = a320.rolling_radius.as_tuple()[i], a320.wheels.as_tuple()[i], a320.wheel_inertia.as_tuple()[i]
+        mass = m + n * inertia / r ** 2
+        zeta = c / (2.0 * math.sqrt(k * mass))
+        expected = math.sqrt(k / mass) * math.sqrt(1.0 - zeta ** 2) / (2.0 * math.pi)
+        x = resp.channel(f"fore_aft_deflection_{g}")[0]
+        drag = resp.channel(f"drag_force_{g}")[0]
+        vertical = resp.channel(f"vertical_force_{g}")[0]
+        after = t > t[np.flatnonzero((drag[1:] <= 0.0) & (drag[:-1] > 0.0))[0]]  # from the end of the spin-up
+        # while the tyre is on the runway (in the air the wheel lets go and the gear rings at sqrt(k_x/m_x))
+        grip = after & (np.cumsum((vertical <= 0.0) & after) == 0)
+        up = np.flatnonzero((x[:-1] < 0.0) & (x[1:] >= 0.0) & grip[:-1] & grip[1:])
+        crossings = t[up] - x[up] * (t[up + 1] - t[up]) / (x[up + 1] - x[up])
+        assert crossings.size >= 3
+        measured = (crossings.size - 1) / (crossings[-1] - crossings[0])
+        assert measured == pytest.approx(expected, rel=2e-2)
+
+
+def test_the_energy_balance_closes_with_the_skid_and_the_runways_work(landing):
+    e = landing.engineering()
+    assert e["energy_balance_error"][0] < 1e-6
+    assert landing.channel("ground_work")[0, -1] > 0.0
+    assert np.abs(landing.channel("energy_residual")[0]).max() < 1e-6 * landing.channel("ground_work")[0, -1]
+
+
+@pytest.mark.parametrize("aircraft, design", [("a320", "passive"), ("a320-oleo", "oleo")])
+def test_kernel_matches_the_reference_on_every_new_peak(aircraft, design):
+    ac, d = load_aircraft(aircraft), load_design(design)
+    sc = rolling(duration=0.4)
+    resp = simulate(ac, sc, d, output_rate=1000.0)  # every sample of the reference's grid
+    _, ref = reference_solution(ac, sc, d)
+    for name, key in (("drag_force", "drag"), ("wheel_speed", "wheel"), ("fore_aft_deflection", "aft")):
+        k = channels(resp, name)
+        scale = np.abs(ref[key]).max(axis=0)
+        assert np.abs(k.max(axis=1) - ref[key].max(axis=0)).max() <= PEAK_TOL * scale.max(), name
+        assert np.abs(k.min(axis=1) - ref[key].min(axis=0)).max() <= PEAK_TOL * scale.max(), name
+    assert np.abs(ref["residual"]).max() < 1e-6 * ref["ground_work"][-1]
+
+
+def test_a_forward_speed_needs_the_physical_model_and_every_wheel_parameter(a320):
+    with pytest.raises(ConfigError, match="forward speed needs the physical model"):
+        simulate(a320, dataclasses.replace(rolling(), model="paper"), load_design("passive"))
+    bare = dataclasses.replace(a320, wheel_inertia=type(a320.wheel_inertia)())
+    with pytest.raises(ConfigError, match=r"aircraft\.wheel_inertia\.nose: missing"):
+        simulate(bare, rolling(), load_design("passive"))
+
+
+@pytest.mark.parametrize("args, message", [
+    (("--forward-speed", "-1"), "--forward-speed = -1 m/s: must be >= 0"),
+    (("--model", "paper", "--forward-speed", "60"), "a forward speed needs the physical model"),
+])
+def test_bad_forward_speed_is_one_error_line(capsys, args, message):
+    code = main(["simulate", "--model", "physical", "--duration", "0.2", *args])
+    cap = capsys.readouterr()
+    assert code == 2 and cap.out == ""
+    assert cap.err.count("\n") == 1 and cap.err.startswith("error:") and message in cap.err
+
+
+@pytest.mark.parametrize("table, text, message", [
+    ("wheel_inertia", "left = -22.0", "aircraft.wheel_inertia.left = -22 kg·m²: must be > 0"),
+    ("scenario", "tyre_friction = 1.2", "scenario.tyre_friction = 1.2: must be <= 1"),
+])
+def test_bad_wheel_inputs_are_one_error_line(capsys, tmp_path, table, text, message):
+    path = tmp_path / "ac.toml"
+    source = (resources.files("activegear") / "presets" / "aircraft" / "a320.toml").read_text()
+    scenario = tmp_path / "sc.toml"
+    scenario.write_text('name = "s"\nmodel = "physical"\nforward_speed = 60.0\nduration = 0.2\n'
+                        + (text + "\n" if table == "scenario" else ""))
+    if table != "scenario":
+        source = source.replace(f"[{table}]", f"[{table}]\n{text}", 1).replace("left = 22.0\n", "", 1)
+    path.write_text(source)
+    code = main(["simulate", "--aircraft", str(path), "--scenario", str(scenario)])
+    cap = capsys.readouterr()
+    assert code == 2 and cap.out == ""
+    assert cap.err.count("\n") == 1 and cap.err.startswith("error:") and message in cap.err
+
+
+def test_the_rolling_measures_are_those_of_the_histories(landing):
+    e = landing.engineering()
+    t = landing.t
+    for i, g in enumerate(GEARS):
+        drag = landing.channel(f"drag_force_{g}")[0]
+        assert e["drag_force_peak"][0, i] == drag.max()
+        assert e["spring_back_peak"][0, i] == -drag.min()
+        end = np.flatnonzero((drag[1:] <= 0.0) & (drag[:-1] > 0.0))[0]
+        touchdown = t[np.flatnonzero(landing.channel(f"vertical_force_{g}")[0] > 0.0)[0]]
+        assert t[end] - touchdown <= e["spin_up_time"][0, i] <= t[end + 1] - touchdown
+
+
+def test_a_landing_without_forward_speed_has_no_rolling_measures(a320):
+    e = simulate(a320, rolling(0.0, duration=0.2), load_design("passive")).engineering()
+    assert not {"drag_force_peak", "spring_back_peak", "spin_up_time"} & set(e)
+
+
+def test_simulate_shows_the_drag_peaks_and_the_spin_up_time(capsys):
+    code = main(["simulate", "--model", "physical", "--forward-speed", "70", "--duration", "0.3"])
+    out = capsys.readouterr().out
+    assert code == 0
+    for g in GEARS:
+        for row in ("drag force peak", "spring back peak", "spin up time"):
+            assert f"{row} {g}" in out
