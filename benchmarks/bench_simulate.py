@@ -10,7 +10,9 @@ same designs is solved by the independent ``solve_ivp`` reference (LSODA, rtol
 **The physical model** (SPEC §7: gravity, lift decay, unilateral tyres, end stops,
 oleo struts), in the same run: batches of 452 passive linear struts, random active
 designs, passive oleo struts (``a320-oleo`` with the ``oleo`` preset) and oleo
-struts with random controllers, each timed and sampled against the reference.
+struts with random controllers, each timed and sampled against the reference, and the
+passive oleo struts at a forward speed of 70 m/s (SPEC §8: wheels spinning up against the
+tyres' friction, the gears bending fore-aft), timed against the same landing without it.
 
 Printed: per-landing time of each batch, its ratio to the paper model's active
 designs and to the reference, and the largest relative difference of RMS/ITAE
@@ -139,17 +141,21 @@ def main() -> None:
     base = DesignSpace(base=oleo, bounds={"ks_nose": (1.0, 2.0, False), "ks_main": (1.0, 2.0, False),
                                          "cs_nose": (0.0, 1.0, False), "cs_main": (0.0, 1.0, False)})
     oleo_active = [base.design(x, name=f"oleo random {i}") for i, x in enumerate(base.sample(args.batch, rng))]
+    rolling = dataclasses.replace(physical, forward_speed=70.0)  # SPEC §8: the wheels spin up, the gears bend
     batches = {
-        "passive, linear struts": (aircraft, [load_design("passive")] * args.batch),
-        "active, linear struts": (aircraft, active * 2),
-        "passive, oleo struts": (oleo_ac, [oleo] * args.batch),
-        "active, oleo struts": (oleo_ac, oleo_active),
+        "passive, linear struts": (aircraft, [load_design("passive")] * args.batch, physical),
+        "active, linear struts": (aircraft, active * 2, physical),
+        "passive, oleo struts": (oleo_ac, [oleo] * args.batch, physical),
+        "active, oleo struts": (oleo_ac, oleo_active, physical),
+        "oleo, wheels at 70 m/s": (oleo_ac, [oleo] * args.batch, rolling),
     }
     print("physical model (ratios: to the paper model's active designs, and the reference to this batch)")
     ok = True
-    for label, (ac, batch) in batches.items():
+    times = {}
+    for label, (ac, batch, physical) in batches.items():
         per, presp = timed(ac, physical, batch, args.repeat, engineering=False)
         per_eng, _ = timed(ac, physical, batch, args.repeat)
+        times[label] = per, per_eng
         work.append((f"physical, {label}", ac, physical, batch[:args.flop_designs], per, False))
         ref_time, err, (i, at) = against_reference(ac, physical, batch, presp, args.sample and max(2, args.sample // 2))
         print(f"  {label:23s}: {per * 1e3:7.3f} ms per landing ({per / per_active:4.2f}x paper active; "
@@ -166,6 +172,9 @@ def main() -> None:
     if args.sample:
         print(f"{'PASS' if ok else 'FAIL'}: every physical batch within 0.1 % of the reference (at 1 kHz, or at 2 kHz "
               "where a sampled RMS of a spiky signal differs at 1 kHz)")
+    wheels = [times["oleo, wheels at 70 m/s"][k] / times["passive, oleo struts"][k] for k in (0, 1)]
+    print(f"{'PASS' if max(wheels) <= 2.0 else 'FAIL'}: the oleo landing with wheels and friction within 2x of "
+          f"today's physical oleo landing ({wheels[0]:.2f}x, {wheels[1]:.2f}x with engineering)")
     distance_to_the_limit(work, args.flop_seconds)
 
 

@@ -43,5 +43,43 @@ def oleo_load_stroke():
     save_figure(fig, HERE / "oleo_load_stroke.png")
 
 
+def spin_up_spring_back():
+    """The main gear's and the nose gear's ground loads, wheel rim speed and fore-aft deflection at two forward
+    speeds (a320-oleo, oleo preset, level landing at 3 m/s)."""
+    plt = pyplot()
+    ac, design = load_aircraft("a320-oleo"), load_design("oleo")
+    fig, axes = plt.subplots(3, 2, figsize=(11, 8.4), sharex=True)
+    for col, gear in enumerate(("left", "nose")):
+        i = ("nose", "left", "right").index(gear)
+        r = ac.rolling_radius.as_tuple()[i]
+        for speed, style in ((60.0, "--"), (75.0, "-")):
+            sc = dataclasses.replace(load_scenario("three-point"), model="physical", duration=0.5, forward_speed=speed)
+            resp = simulate(ac, sc, design, sample_rate=10000.0, output_rate=10000.0)
+            t = resp.t * 1e3
+            ax = axes[0, col]
+            ax.plot(t, resp.channel(f"vertical_force_{gear}")[0] / 1e3, "k" + style, lw=1.1, label=f"vertical, {speed:g} m/s")
+            ax.plot(t, resp.channel(f"drag_force_{gear}")[0] / 1e3, "C3" + style, lw=1.3, label=f"drag (aft +), {speed:g} m/s")
+            axes[1, col].plot(t, resp.channel(f"wheel_speed_{gear}")[0] * r / speed, "C0" + style, lw=1.3,
+                              label=f"{speed:g} m/s")
+            axes[2, col].plot(t, resp.channel(f"fore_aft_deflection_{gear}")[0] * 1e3, "C2" + style, lw=1.3,
+                              label=f"{speed:g} m/s")
+        name = "left main" if gear == "left" else "nose"
+        axes[0, col].set_title(f"{name} gear")
+        axes[0, col].set_ylabel("ground load [kN]")
+        axes[1, col].set_ylabel("rim speed ω·r / forward speed")
+        axes[2, col].set_ylabel("axle fore-aft deflection, aft + [mm]")
+        axes[2, col].set_xlabel("time from touchdown [ms]")
+        axes[0, col].axhline(0.0, color="grey", lw=0.6)
+        axes[2, col].axhline(0.0, color="grey", lw=0.6)
+        for ax in axes[:, col]:
+            ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=7, loc="upper right")
+    axes[1, 0].legend(fontsize=8, loc="lower right")
+    fig.suptitle("a320-oleo, oleo preset, level landing at 3 m/s: wheel spin-up and spring-back")
+    fig.tight_layout()
+    save_figure(fig, HERE / "spin_up_spring_back.png")
+
+
 if __name__ == "__main__":
     oleo_load_stroke()
+    spin_up_spring_back()
