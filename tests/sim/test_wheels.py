@@ -10,6 +10,7 @@ import pytest
 from activegear.cli.app import main
 from activegear.config import load_aircraft, load_design, load_scenario
 from activegear.errors import ConfigError
+from activegear.model.laws import BRAKE_SPEED
 from activegear.sim import simulate
 from activegear.sim.reference import reference_solution
 
@@ -106,10 +107,13 @@ def test_the_energy_balance_closes_with_the_skid_and_the_runways_work(landing):
     assert np.abs(landing.channel("energy_residual")[0]).max() < 1e-6 * landing.channel("ground_work")[0, -1]
 
 
-@pytest.mark.parametrize("aircraft, design", [("a320", "passive"), ("a320-oleo", "oleo")])
-def test_kernel_matches_the_reference_on_every_new_peak(aircraft, design):
+@pytest.mark.parametrize("aircraft, design, changes", [
+    ("a320", "passive", {}), ("a320-oleo", "oleo", {}),
+    ("a320", "passive", dict(rolling_resistance=0.02, brake_torque=2e4)),
+])
+def test_kernel_matches_the_reference_on_every_new_peak(aircraft, design, changes):
     ac, d = load_aircraft(aircraft), load_design(design)
-    sc = rolling(duration=0.4)
+    sc = rolling(duration=0.4, **changes)
     resp = simulate(ac, sc, d, output_rate=1000.0)  # every sample of the reference's grid
     _, ref = reference_solution(ac, sc, d)
     for name, key in (("drag_force", "drag"), ("wheel_speed", "wheel"), ("fore_aft_deflection", "aft")):
@@ -182,3 +186,30 @@ def test_simulate_shows_the_drag_peaks_and_the_spin_up_time(capsys):
     for g in GEARS:
         for row in ("drag force peak", "spring back peak", "spin up time"):
             assert f"{row} {g}" in out
+
+
+@pytest.mark.parametrize("changes", [dict(rolling_resistance=0.02), dict(rolling_resistance=0.02, brake_torque=2e4)])
+def test_the_wheels_angular_momentum_is_the_impulse_of_drag_less_rolling_resistance_and_brakes(a320, changes):
+    """``∫ (D·r − T) dt = wheels·I·ω`` with ``T = μ_r·V·r + T_b·tanh(ω/ω_b)`` (mains), within 0.1 %."""
+    resp = simulate(a320, rolling(**changes), load_design("passive"), sample_rate=10000.0, output_rate=10000.0)
+    t = resp.t
+    for i, g in enumerate(GEARS):
+        drag, omega = resp.channel(f"drag_force_{g}")[0], resp.channel(f"wheel_speed_{g}")[0]
+        vertical = resp.channel(f"vertical_force_{g}")[0]
+        r = a320.rolling_radius.as_tuple()[i]
+        brake = changes.get("brake_torque", 0.0) if i > 0 else 0.0
+        net = drag * r - changes["rolling_resistance"] * vertical * r - brake * np.tanh(omega / BRAKE_SPEED)
+        impulse = np.concatenate([[0.0], np.cumsum(0.5 * (net[1:] + net[:-1]) * np.diff(t))])
+        momentum = a320.wheels.as_tuple()[i] * a320.wheel_inertia.as_tuple()[i] * omega
+        assert np.abs(impulse - momentum).max() <= 1e-3 * np.abs(momentum).max()
+    assert resp.engineering()["energy_balance_error"][0] < 1e-6
+
+
+def test_once_rolling_the_drag_is_the_rolling_resistance_and_the_brake(a320):
+    resp = simulate(a320, rolling(duration=1.6, rolling_resistance=0.02, brake_torque=2e4), load_design("passive"))
+    late = resp.t > 1.2  # the spring-back has rung down; the lift is gone, the aircraft rests on its gear
+    for i, g in enumerate(GEARS[1:], start=1):
+        drag, vertical = resp.channel(f"drag_force_{g}")[0][late], resp.channel(f"vertical_force_{g}")[0][late]
+        assert (vertical > 0.0).all()
+        brake = 2e4 / a320.rolling_radius.as_tuple()[i]
+        assert drag.mean() == pytest.approx(0.02 * vertical.mean() + brake, rel=2e-2)

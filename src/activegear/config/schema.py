@@ -866,6 +866,12 @@ class Scenario(_Checked):
                               default=0.8, at_most=1.0, model=_model("tyre_friction"))
     skid_velocity: float = _f("m/s", "positive", "Skid velocity at which the friction reaches tanh(1) = 76 % of "
                               "μ_max [v_μ].", default=3.0, model=_model("skid_velocity", fill=1.0))
+    rolling_resistance: float = _f("1", "nonnegative", "Rolling resistance of the tyres [μ_r], at most 0.1: a torque "
+                                   "μ_r·V·r against each wheel's spin, a drag μ_r·V once rolling.", default=0.0,
+                                   at_most=0.1, model=_model("rolling_resistance"))
+    brake_torque: float = _f("N·m", "nonnegative", "Brake torque on each main gear's wheels from touchdown (0: "
+                             "brakes off); it fades as a wheel stops, T·tanh(ω/(1 rad/s)).", default=0.0,
+                             model=_model("brake_torque"))
     description: str = _str("Free text.", default="", multiline=True)
 
     @property
@@ -893,7 +899,7 @@ class Scenario(_Checked):
         if self.duration > longest:
             problems.append(Violation(".duration", self.duration, f"must be <= {longest:g} s",
                                       "{path} = {value:g} s: {expected}"))
-        for name in ("lift_end", "lift_start", "tyre_friction", "forward_speed"):  # lift not exceeding weight (§25.473(b))
+        for name in ("lift_end", "lift_start", "tyre_friction", "forward_speed", "rolling_resistance"):  # lift not exceeding weight (§25.473(b))
             most = _limit(Scenario, name, "at_most")
             if getattr(self, name) > most:
                 problems.append(Violation(f".{name}", getattr(self, name), f"must be <= {most:g}",

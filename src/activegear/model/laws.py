@@ -212,6 +212,23 @@ def tyre_drag(mu_max, skid_scale, vertical, skid):
     return drag, drag * skid
 
 
+#: The wheel speed [rad/s] over which a brake's torque fades as the wheel stops: a brake holds, never reverses.
+BRAKE_SPEED = 1.0
+
+
+@njit(**_JIT)
+def wheel_torque(rolling_resistance, vertical, radius, brake, omega):
+    """Torque against a wheel's spin [N·m] and the power it dissipates [W] (SPEC §8).
+
+    The tyres' rolling resistance ``μ_r·V·r`` at the vertical load ``V`` [N] and rolling radius
+    ``r`` [m] (a drag ``μ_r·V`` at the contact once the wheel rolls), and a brake's torque
+    ``T·tanh(ω/ω_b)`` [N·m], which fades over ``BRAKE_SPEED`` as the wheel stops, so that a
+    brake holds a wheel but never turns it backwards.
+    """
+    torque = rolling_resistance * vertical * radius + brake * math.tanh(omega / BRAKE_SPEED)
+    return torque, torque * omega
+
+
 @njit(**_JIT)
 def lift_factor(t, decay_time, start, end):
     """``λ(t) = λ_end + (λ_start − λ_end)·max(0, 1 − t/T_decay)``: lift as a fraction of the weight at ``t`` [s] (SPEC §7)."""

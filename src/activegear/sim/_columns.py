@@ -76,6 +76,8 @@ P_AFT_M = kernel_column("fore_aft_mass")
 P_FORWARD = kernel_column("forward_speed")
 P_MU = kernel_column("tyre_friction")
 P_SKID_V = kernel_column("skid_velocity")
+P_ROLL_RES = kernel_column("rolling_resistance")
+P_BRAKE = kernel_column("brake_torque")   # 1: on each main gear
 # the model's quantities derived from the parameters
 P_C1 = _layout.at(3)
 P_C2 = _layout.at(3)

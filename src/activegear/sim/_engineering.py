@@ -33,7 +33,7 @@ from activegear.sim._rhs import lift_acceleration
 
 #: A hash of the sources this module's compiled code depends on (see ``_stamp``): numba's cache of
 #: this file is renewed only when this file changes. ``python -m activegear.sim._stamp --write``.
-SOURCES_STAMP = "28ab2d6ba6b4b4ec"
+SOURCES_STAMP = "585740ae9746f712"
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -18,7 +18,7 @@ from typing import NamedTuple
 from activegear.config.parameters import kernel_columns
 from activegear.errors import Status
 from activegear.model import TouchdownModel
-from activegear.model.laws import FRICTION_CAP
+from activegear.model.laws import BRAKE_SPEED, FRICTION_CAP
 from activegear.model.linear import eigenvalues
 from activegear.model.oleo import static_strut_loads
 from activegear.signals.comfort import wk_discrete
@@ -206,7 +206,7 @@ def wheel_step_limit(model: TouchdownModel) -> np.ndarray:
     As a wheel reaches the rolling speed its skid velocity goes through zero, where the
     friction law is steepest: ``dD/dv_s = μ·V/v_μ``. Through the wheel (``r²/(wheels·I)``) and the
     axle's fore-aft mass (``1/m_x``) that slope is a rate ``μ·V/v_μ·(r²/(wheels·I) + 1/m_x)`` [1/s],
-    to which the bending mode adds ``c_x/m_x + sqrt(k_x/m_x)``; the step keeps ``STEP_FACTOR``
+    to which the bending mode adds ``c_x/m_x + sqrt(k_x/m_x)`` and a brake ``T/(ω_b·wheels·I)``; the step keeps ``STEP_FACTOR``
     over its sum. The vertical load ``V`` is bounded by the gear's static load plus what the tyre
     alone would take arresting the gear's static share of the mass at the sink speed,
     ``v·sqrt(k_t·m)``: more than the gear sees, since the strut is softer than the tyre.
@@ -217,7 +217,9 @@ def wheel_step_limit(model: TouchdownModel) -> np.ndarray:
     loads = np.array(static_strut_loads(model.aircraft, model.scenario.mass_factor)) + model.mass[3:] * model.gravity
     bound = loads + model.scenario.sink_speed * np.sqrt(model.tyre_stiffness * loads / model.gravity)
     slope = min(model.tyre_friction, FRICTION_CAP) / model.skid_velocity * bound
-    rate = (slope * (model.rolling_radius ** 2 / (model.wheels * model.wheel_inertia) + 1.0 / model.fore_aft_mass)
+    rotary = model.wheels * model.wheel_inertia
+    brake = np.array([0.0, 1.0, 1.0]) * model.brake_torque / BRAKE_SPEED  # the brakes' steepest, as a wheel stops
+    rate = (slope * (model.rolling_radius ** 2 / rotary + 1.0 / model.fore_aft_mass) + brake / rotary
             + model.fore_aft_damping / model.fore_aft_mass + np.sqrt(model.fore_aft_stiffness / model.fore_aft_mass))
     return np.full(n, STEP_FACTOR / rate.max())
 

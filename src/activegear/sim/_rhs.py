@@ -32,7 +32,7 @@ from numba import njit
 from activegear.constants import ATMOSPHERIC_PRESSURE
 from activegear.model.laws import (
     actuator_force, bottom_stop_force, clip, damper_power, friction_force, gas_force, lift_factor, linear_strut_force,
-    hermite, linear_tyre_force, orifice_force, top_out_force, tyre_drag, tyre_force,
+    hermite, linear_tyre_force, orifice_force, top_out_force, tyre_drag, tyre_force, wheel_torque,
 )
 from activegear.signals.layout import (
     C_AFT, C_DRAG, C_F, C_FLOW, C_FS, C_FT, C_L, C_Q, C_QD, C_QDD, C_RA, C_RD, C_RV, C_WHEEL,
@@ -43,12 +43,12 @@ from activegear.sim._columns import (
     P_KI, P_KP, P_KS, P_KSTOP, P_KT, P_LIFT, P_LIFT_END, P_LIFT_START, P_LIFT_T, P_LMAX, P_LOOP, P_MASS, P_MINV,
     P_OLEO, P_ORIFICE, P_PIN_A, P_PIN_D, P_PIN_K, P_PIN_X, P_QC, P_REBOUND, P_RUNWAY, P_STROKE, P_TOPOUT, P_TOPOUT_C, P_TOPOUT_K, Q_ACT, Q_DISS, Q_HYD,
     Q_LIFT, P_AFT_C, P_AFT_K, P_AFT_M, P_FORWARD, P_MU, P_ROLL_R, P_SKID_V, P_WHEEL_I, P_WHEELS, Q_AFT, Q_AFT_V,
-    Q_GROUND, Q_OMEGA,
+    Q_GROUND, Q_OMEGA, P_BRAKE, P_ROLL_RES,
 )
 
 #: A hash of the sources this module's compiled code depends on (see ``_stamp``): numba's cache of
 #: this file is renewed only when this file changes. ``python -m activegear.sim._stamp --write``.
-SOURCES_STAMP = "5e65f7037ef98714"
+SOURCES_STAMP = "7edf9ea52c27b5af"
 
 NEWTON_MAXIT = 40
 #: Newton passes over all lanes; lanes still searching after them finish one by one.
@@ -465,27 +465,31 @@ def _rolling(P, Y, KIN, DY, AUX, m, energy, with_aux):
 
     Per gear, with the vertical load ``V`` the tyre force, the skid velocity
     ``v_s = V_x − ẋ − ω·r`` (the forward speed less the axle's aft rate and the tyre's rim speed)
-    gives the drag ``D`` (``laws.tyre_drag``); ``wheels·I·ω̇ = D·r`` and the axle's effective mass
+    gives the drag ``D`` (``laws.tyre_drag``); ``wheels·I·ω̇ = D·r − T`` with the rolling resistance's and
+    the main gears' brake torque ``T`` (``laws.wheel_torque``), and the axle's effective mass
     ``m_x·ẍ = D − k_x·x − c_x·ẋ`` against the gear's fore-aft bending. With ``energy`` the skid's and
-    the bending damper's power join the dissipated power and ``Σ D·V_x`` is the runway's work.
+    the bending damper's and the torque's power join the dissipated power and ``Σ D·V_x`` is the runway's work.
     """
     for j in range(m):
         speed = P[P_FORWARD * LANES + j]
         mu, scale = P[P_MU * LANES + j], P[P_SKID_V * LANES + j]
+        resistance, brake = P[P_ROLL_RES * LANES + j], P[P_BRAKE * LANES + j]
         ground = 0.0
         dissipated = 0.0
         for i in range(3):
             omega, x, xd = Y[(Q_OMEGA + i) * LANES + j], Y[(Q_AFT + i) * LANES + j], Y[(Q_AFT_V + i) * LANES + j]
             radius = P[(P_ROLL_R + i) * LANES + j]
-            drag, skid_power = tyre_drag(mu, scale, KIN[(KIN_FT + i) * LANES + j], speed - xd - omega * radius)
+            vertical = KIN[(KIN_FT + i) * LANES + j]
+            drag, skid_power = tyre_drag(mu, scale, vertical, speed - xd - omega * radius)
+            torque, torque_power = wheel_torque(resistance, vertical, radius, brake if i > 0 else 0.0, omega)
             bending, bending_power = linear_strut_force(P[(P_AFT_K + i) * LANES + j], P[(P_AFT_C + i) * LANES + j],
                                                         x, xd)
-            DY[(Q_OMEGA + i) * LANES + j] = drag * radius / (P[(P_WHEELS + i) * LANES + j]
-                                                             * P[(P_WHEEL_I + i) * LANES + j])
+            DY[(Q_OMEGA + i) * LANES + j] = (drag * radius - torque) / (P[(P_WHEELS + i) * LANES + j]
+                                                                         * P[(P_WHEEL_I + i) * LANES + j])
             DY[(Q_AFT + i) * LANES + j] = xd
             DY[(Q_AFT_V + i) * LANES + j] = (drag - bending) / P[(P_AFT_M + i) * LANES + j]
             ground += drag * speed
-            dissipated += skid_power + bending_power
+            dissipated += skid_power + bending_power + torque_power
             if with_aux:
                 AUX[(C_DRAG + i) * LANES + j] = drag
                 AUX[(C_WHEEL + i) * LANES + j] = omega

@@ -133,6 +133,8 @@ class _Model:
         self.n_state = N_ROLLING if self.rolling else N_STATE
         self.speed = sc.forward_speed
         self.mu_max, self.skid_scale = min(sc.tyre_friction, _FRICTION_CAP), sc.skid_velocity
+        self.resistance = sc.rolling_resistance
+        self.brake = np.array([0.0, sc.brake_torque, sc.brake_torque])  # the main gears' brakes
         self.rotary = np.array(ac.wheels.as_tuple()) * np.array(ac.wheel_inertia.as_tuple())  # wheels·I per gear
         self.radius = np.array(ac.rolling_radius.as_tuple())
         self.k_aft, self.c_aft, self.m_aft = (np.array(getattr(ac, f).as_tuple()) for f in
@@ -306,14 +308,16 @@ class _Model:
         return qdd, rates, channels
 
     def wheels(self, y, ft, rates, channels):
-        """SPEC §8: the tyre's drag ``μ(v_s)·V`` spins the wheel, ``wheels·I·ω̇ = D·r``, and bends the gear aft,
+        """SPEC §8: the tyre's drag ``μ(v_s)·V`` spins the wheel, ``wheels·I·ω̇ = D·r − T``, and bends the gear aft,
         ``m_x·ẍ = D − k_x·x − c_x·ẋ``, at the skid velocity ``v_s = V_x − ẋ − ω·r``."""
         omega, x, xd = y[_OMEGA], y[_AFT], y[_AFT_V]
         skid = self.speed - xd - omega * self.radius
         drag = self.mu_max * np.tanh(skid / self.skid_scale) * ft
-        rates.update(omega=drag * self.radius / self.rotary, aft=xd,
+        # rolling resistance μ_r·V·r and a brake that fades over 1 rad/s as the wheel stops
+        torque = self.resistance * ft * self.radius + self.brake * np.tanh(omega / 1.0)
+        rates.update(omega=(drag * self.radius - torque) / self.rotary, aft=xd,
                      aft_v=(drag - self.k_aft * x - self.c_aft * xd) / self.m_aft, ground=self.speed * drag.sum())
-        rates["diss"] += float(drag @ skid + self.c_aft @ xd ** 2)
+        rates["diss"] += float(drag @ skid + self.c_aft @ xd ** 2 + torque @ omega)
         channels.update(drag=drag, wheel=omega, aft=x, ground_work=y[_GROUND])
 
     def rhs(self, t, y):
