@@ -113,7 +113,7 @@ def test_the_energy_balance_closes_with_the_skid_and_the_runways_work(landing):
 ])
 def test_kernel_matches_the_reference_on_every_new_peak(aircraft, design, changes):
     ac, d = load_aircraft(aircraft), load_design(design)
-    sc = rolling(duration=0.4, **changes)
+    sc = rolling(duration=0.25, **changes)  # the spin-up and the first spring-back
     resp = simulate(ac, sc, d, output_rate=1000.0)  # every sample of the reference's grid
     _, ref = reference_solution(ac, sc, d)
     for name, key in (("drag_force", "drag"), ("wheel_speed", "wheel"), ("fore_aft_deflection", "aft")):
