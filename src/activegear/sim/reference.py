@@ -214,7 +214,10 @@ class _Model:
             damping = self.c_top * (self.top - rd) / np.where(self.oleo, self.top, 1.0)
             contact = np.where(self.topout, self.k_top * (self.top - rd) - damping * rv, 0.0)
             force = force - contact
-            dissipated = dissipated + np.where(self.topout, damping * rv * rv, 0.0)
+            # out of contact with deflection left (its damper let go first) the contact's elastic energy is released
+            # into its damper, as laws.tyre_force counts it: (0 − k_top·(top − rd)⁺)·(−ṡ)
+            released = self.k_top * np.maximum(self.top - rd, 0.0) * rv
+            dissipated = dissipated + np.where(self.topout, damping * rv * rv, np.where(self.oleo, released, 0.0))
         if self.oleo.any():
             gas = self.gas(rd)
             # the orifice: c ṡ² in compression, -c_r ṡ² in rebound
