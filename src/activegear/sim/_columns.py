@@ -103,6 +103,7 @@ P_TOPOUT = _layout.at(3)     # 3: the top-out stop's deflection at rd = 0 [m]: i
 P_TOPOUT_K = _layout.at(3)   # 3: the top-out stop's stiffness [N/m]
 P_TOPOUT_C = _layout.at(3)   # 3: the top-out stop's damping [N·s/m]
 N_PIN = MAX_PIN_POINTS       # points of a metering pin's table
+assert N_PIN == 16, "sim/_rhs.py: _pin_area's binary search takes four steps over 16 points"
 P_PIN_X = _layout.at(3 * N_PIN)  # 3 x N_PIN: each strut's pin, strokes of its points [m] (gear-major)
 P_PIN_A = _layout.at(3 * N_PIN)  # and areas [m²]
 P_PIN_D = _layout.at(3 * N_PIN)  # and the PCHIP slopes there [m²/m]

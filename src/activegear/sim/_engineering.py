@@ -33,7 +33,7 @@ from activegear.sim._rhs import lift_acceleration
 
 #: A hash of the sources this module's compiled code depends on (see ``_stamp``): numba's cache of
 #: this file is renewed only when this file changes. ``python -m activegear.sim._stamp --write``.
-SOURCES_STAMP = "fdbdf77965a4acbe"
+SOURCES_STAMP = "4a619762b4ad02bf"
 
 
 @njit(cache=True, inline="always", error_model="numpy")

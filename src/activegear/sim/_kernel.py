@@ -39,7 +39,7 @@ __all__ = ["LANES", "N_EXTRA", "N_PARAM", "N_PHI", "simulate_batch"]
 
 #: A hash of the sources this module's compiled code depends on (see ``_stamp``): numba's cache of
 #: this file is renewed only when this file changes. ``python -m activegear.sim._stamp --write``.
-SOURCES_STAMP = "7931a4127a685c98"
+SOURCES_STAMP = "0264fd4d61337280"
 
 BOUND_ANGLE = 1.0   # rad
 #: Samples between two checks of the partial cost against a row's bound.

@@ -48,7 +48,7 @@ from activegear.sim._columns import (
 
 #: A hash of the sources this module's compiled code depends on (see ``_stamp``): numba's cache of
 #: this file is renewed only when this file changes. ``python -m activegear.sim._stamp --write``.
-SOURCES_STAMP = "7edf9ea52c27b5af"
+SOURCES_STAMP = "df15fae8faabdf58"
 
 NEWTON_MAXIT = 40
 #: Newton passes over all lanes; lanes still searching after them finish one by one.
@@ -163,21 +163,24 @@ def lift_acceleration(P, j, t):
 def _pin_area(P, j, i, s):
     """The orifice area [m²] that strut ``i``'s metering pin leaves at stroke ``s`` (PCHIP; end values outside).
 
-    The interval holding ``s`` is selected without a branch, so that the loop over lanes stays SIMD, and its
-    cubic evaluated once; the padding's intervals have no width and hold nothing.
+    The interval holding ``s`` is found by a binary search of four unrolled steps over the 16 points,
+    without a branch or an inner loop, so that the loop over lanes stays SIMD; its cubic is evaluated
+    once. The padding repeats the last point, so the search never stops inside it.
     """
     x, a, d = (P_PIN_X + i * N_PIN) * LANES + j, (P_PIN_A + i * N_PIN) * LANES + j, (P_PIN_D + i * N_PIN) * LANES + j
-    inside = False
-    x0, x1, a0, a1, d0, d1 = P[x], P[x + LANES], P[a], P[a + LANES], P[d], P[d + LANES]
-    for k in range(N_PIN - 1):
-        lo, hi = P[x + k * LANES], P[x + (k + 1) * LANES]
-        here = (s >= lo) & (s < hi)
-        inside = inside | here
-        x0, x1 = (lo, hi) if here else (x0, x1)
-        a0, a1 = (P[a + k * LANES], P[a + (k + 1) * LANES]) if here else (a0, a1)
-        d0, d1 = (P[d + k * LANES], P[d + (k + 1) * LANES]) if here else (d0, d1)
-    outside = P[a] if s < P[x] else P[a + (N_PIN - 1) * LANES]
-    return hermite(s, x0, x1, a0, a1, d0, d1) if inside else outside
+    k = 0  # the largest k with x_k <= s
+    k = k + 8 if s >= P[x + (k + 8) * LANES] else k
+    k = k + 4 if s >= P[x + (k + 4) * LANES] else k
+    k = k + 2 if s >= P[x + (k + 2) * LANES] else k
+    k = k + 1 if s >= P[x + (k + 1) * LANES] else k
+    last = N_PIN - 1
+    inside = (s >= P[x]) & (s < P[x + last * LANES])
+    k = min(k, last - 1)
+    lo, hi = k * LANES, (k + 1) * LANES
+    outside = P[a] if s < P[x] else P[a + last * LANES]
+    return hermite(s, P[x + lo], P[x + hi], P[a + lo], P[a + hi], P[d + lo], P[d + hi]) if inside else outside
+
+
 
 
 @njit(cache=True, inline="always", error_model="numpy")
