@@ -46,6 +46,8 @@ def test_without_friction_the_vertical_loads_are_those_of_the_landing_without_fo
     for name in ("vertical_force", "suspension_force", "gear_displacement"):
         a, b = channels(still, name), channels(rolling_free, name)
         assert np.abs(a - b).max() <= 1e-9 * np.abs(a).max()
+    a, b = still.channel("pitch_displacement")[0], rolling_free.channel("pitch_displacement")[0]
+    assert np.abs(a - b).max() <= 1e-9 * np.abs(a).max()
     assert np.abs(channels(rolling_free, "drag_force")).max() == 0.0
     assert np.abs(channels(rolling_free, "wheel_speed")).max() == 0.0
 
@@ -116,12 +118,52 @@ def test_kernel_matches_the_reference_on_every_new_peak(aircraft, design, change
     sc = rolling(duration=0.25, **changes)  # the spin-up and the first spring-back
     resp = simulate(ac, sc, d, output_rate=1000.0)  # every sample of the reference's grid
     _, ref = reference_solution(ac, sc, d)
-    for name, key in (("drag_force", "drag"), ("wheel_speed", "wheel"), ("fore_aft_deflection", "aft")):
+    for name, key in (("drag_force", "drag"), ("wheel_speed", "wheel"), ("fore_aft_deflection", "aft"),
+                      ("vertical_force", "ft")):  # the drag's pitching moment moves the vertical loads
         k = channels(resp, name)
         scale = np.abs(ref[key]).max(axis=0)
         assert np.abs(k.max(axis=1) - ref[key].max(axis=0)).max() <= PEAK_TOL * scale.max(), name
         assert np.abs(k.min(axis=1) - ref[key].min(axis=0)).max() <= PEAK_TOL * scale.max(), name
+    pitch, ref_pitch = resp.channel("pitch_displacement")[0], ref["q"][:, 1]
+    scale = np.abs(ref_pitch).max()
+    assert abs(pitch.max() - ref_pitch.max()) <= PEAK_TOL * scale
+    assert abs(pitch.min() - ref_pitch.min()) <= PEAK_TOL * scale
     assert np.abs(ref["residual"]).max() < 1e-6 * ref["ground_work"][-1]
+
+
+@pytest.mark.parametrize("aircraft, design", [("a320", "passive"), ("a320-oleo", "oleo")])
+def test_the_spin_up_drag_pitches_the_nose_down_and_loads_the_nose_gear(aircraft, design):
+    """The drag acts aft at the runway, ``cg_height`` below the centre of gravity: ``I_θ·θ̈ = … − h·Σ D``."""
+    ac, d = load_aircraft(aircraft), load_design(design)
+    grip, free = (simulate(ac, rolling(duration=0.3, **c), d) for c in ({}, dict(tyre_friction=0.0)))
+    down = grip.channel("pitch_displacement")[0] - free.channel("pitch_displacement")[0]
+    assert (down <= 1e-12).all() and down.min() < -1e-3  # nose down, by more than a milliradian
+    nose, nose_free = grip.channel("vertical_force_nose")[0], free.channel("vertical_force_nose")[0]
+    assert nose.max() > 1.02 * nose_free.max()
+    for g in GEARS[1:]:  # the mains give up some of it
+        assert grip.channel(f"vertical_force_{g}")[0].max() < free.channel(f"vertical_force_{g}")[0].max()
+
+
+def test_the_bodys_surge_carries_the_drag_impulse(a320, landing):
+    """Linear momentum: ``M·Δu + Σ m_x·(Δu − ẋ) = −∫ Σ D dt``, and the kinetic energy holds the surge's
+    ``½·M·Δu² + Σ ½·m_x·(Δu − ẋ)²`` beside the vertical motions and the wheels' spin (within 0.1 %)."""
+    t, sc = landing.t, rolling()
+    mass = a320.sprung_mass * sc.mass_factor
+    m_x = np.array(a320.fore_aft_mass.as_tuple())
+    drag = channels(landing, "drag_force").sum(axis=0)
+    impulse = np.concatenate([[0.0], np.cumsum(0.5 * (drag[1:] + drag[:-1]) * np.diff(t))])
+    xd = np.gradient(channels(landing, "fore_aft_deflection"), t, axis=1)
+    du = (m_x @ xd - impulse) / (mass + m_x.sum())
+    surge = 0.5 * mass * du ** 2 + 0.5 * (m_x[:, None] * (du - xd) ** 2).sum(axis=0)
+    body = (mass * landing.channel("bounce_velocity")[0] ** 2
+            + a320.pitch_inertia * landing.channel("pitch_velocity")[0] ** 2
+            + a320.roll_inertia * landing.channel("roll_velocity")[0] ** 2
+            + np.array(a320.unsprung_mass.as_tuple()) @ channels(landing, "gear_velocity") ** 2)
+    rotary = np.array(a320.wheels.as_tuple()) * np.array(a320.wheel_inertia.as_tuple())
+    spin = rotary @ channels(landing, "wheel_speed") ** 2
+    rest = landing.channel("kinetic_energy")[0] - 0.5 * (body + spin)
+    assert du[-1] < -0.1  # the drag has slowed the aircraft
+    assert np.abs(rest - surge).max() <= 1e-3 * surge.max()
 
 
 def test_a_forward_speed_needs_the_physical_model_and_every_wheel_parameter(a320):
@@ -130,6 +172,8 @@ def test_a_forward_speed_needs_the_physical_model_and_every_wheel_parameter(a320
     bare = dataclasses.replace(a320, wheel_inertia=type(a320.wheel_inertia)())
     with pytest.raises(ConfigError, match=r"aircraft\.wheel_inertia\.nose: missing"):
         simulate(bare, rolling(), load_design("passive"))
+    with pytest.raises(ConfigError, match=r"aircraft\.cg_height: missing"):  # the drag's arm
+        simulate(dataclasses.replace(a320, cg_height=math.nan), rolling(), load_design("passive"))
 
 
 @pytest.mark.parametrize("args, message", [

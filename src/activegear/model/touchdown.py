@@ -408,9 +408,12 @@ def _paper_model_check(arrays: DesignArrays, scenario: Scenario) -> None:
 
 
 def _rolling_check(aircraft: Aircraft) -> None:
-    """A forward speed spins the wheels and bends the gears fore-aft: every gear needs their parameters (SPEC §8)."""
+    """A forward speed spins the wheels and bends the gears fore-aft: every gear needs their parameters, and the
+    drag pitches the body about its centre of gravity at its height (SPEC §8)."""
     missing = [f"aircraft.{name}.{gear}" for name in ROLLING_FIELDS
                for gear, value in zip(GEARS, getattr(aircraft, name).as_tuple()) if math.isnan(value)]
+    if math.isnan(aircraft.cg_height):  # the ground loads' arm about the centre of gravity
+        missing.append("aircraft.cg_height")
     if missing:
         raise ConfigError([f"{path}: missing (a forward speed spins the wheels and bends the gears)" for path in missing])
 

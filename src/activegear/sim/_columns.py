@@ -95,6 +95,7 @@ P_PHI = _layout.at(N_PHI)
 P_PHYSICAL = _layout.at(1)   # 1: the physical touchdown
 P_OLEO_ANY = _layout.at(1)   # 1: any oleo-pneumatic strut
 P_ROLLING = _layout.at(1)    # 1: the wheels roll (a forward speed, SPEC §8)
+P_ARM = _layout.at(1)        # 1: the ground loads' arm below the centre of gravity: its height above the runway [m]
 P_GRAVITY = _layout.at(1)    # 1: [m/s²], 0 in the paper's model
 P_LIFT = _layout.at(1)       # 1: lift acceleration of the body at λ = 1 [m/s²]
 P_KSTOP = _layout.at(3)      # 3: end-stop stiffness
@@ -138,7 +139,8 @@ Q_OMEGA = 18   # 3: each gear's wheel speed [rad/s]
 Q_AFT = 21     # 3: each axle's fore-aft deflection, positive aft [m]
 Q_AFT_V = 24   # 3: and its rate [m/s]
 Q_GROUND = 27  # work done on the tyres by the runway's motion relative to the aircraft so far (∫ Σ D·V dt)
-N_Y_ROLLING = 28
+Q_SURGE = 28   # the body's forward speed [m/s], from the touchdown's, decelerated by the gears' fore-aft loads
+N_Y_ROLLING = 29
 
 # ---------------------------------------------------------------- kinematics workspace rows, filled by the kinematics
 KIN_RD = 0     # 3: strut travel
@@ -148,7 +150,11 @@ KIN_FT = 9     # 3: tyre force
 KIN_U = 12     # 3: PID command without the loop term
 KIN_PD = 15    # 1: power dissipated in the struts and tyres
 KIN_LIFT = 16  # 1: lift acceleration of the body [m/s²]
-KIN_ROWS = 17
+# with a forward speed (SPEC §8)
+KIN_PITCH = 17  # 1: pitch acceleration of the tyres' drag below the centre of gravity [rad/s²]
+KIN_DRAG = 18   # 3: tyre drag, positive aft [N]
+KIN_SKID = 21   # 3: skid velocity of the tyre's contact patch [m/s]
+KIN_ROWS = 24
 
 #: Measure kinds of the early-stopping weights (n, N_KINDS, N_CH): ITAE, peak |x|, RMS, maximum.
 N_KINDS = 4

@@ -26,14 +26,15 @@ from activegear.sim._columns import (
     LANES, N_WK, P_DP, P_ENERGY0, P_GAS_A, P_GAS_N, P_GAS_P0, P_GAS_V0, P_GRAVITY, P_KS,
     P_KSTOP, P_KT, P_MASS, P_OLEO, P_QC, P_RUNWAY, P_SEAT, P_STROKE, P_TOPOUT, P_TOPOUT_K, P_WK_A, P_WK_B, P_WK_C, P_WK_D, Q_ACT,
     Q_DISS, Q_HYD, Q_LIFT, X_AIRBORNE, X_BOTTOM, X_FMAX, X_PHASE, X_PREV_FS, X_PREV_RD, X_SMAX, X_TOUCHDOWN,
-    X_TOUCHED, X_WORK, P_AFT_K, P_AFT_M, P_WHEEL_I, P_WHEELS, Q_AFT, Q_AFT_V, Q_GROUND, Q_OMEGA,
+    X_TOUCHED, X_WORK, P_AFT_K, P_AFT_M, P_WHEEL_I, P_WHEELS, Q_AFT, Q_AFT_V, Q_GROUND, Q_OMEGA, P_FORWARD,
+    Q_SURGE,
 )
 from activegear.sim._rhs import lift_acceleration
 
 
 #: A hash of the sources this module's compiled code depends on (see ``_stamp``): numba's cache of
 #: this file is renewed only when this file changes. ``python -m activegear.sim._stamp --write``.
-SOURCES_STAMP = "fdbdf77965a4acbe"
+SOURCES_STAMP = "43cd1c2c54cbd0f5"
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -117,19 +118,22 @@ def engineering_channels(P, Y, LATCH, DY, AUX, XF, FILTER, t, m, unilateral, ole
 
 @njit(cache=True, error_model="numpy")
 def rolling_energy(P, Y, AUX, m):
-    """Add the wheels' spin, the axles' fore-aft motion and bending and the runway's work to the energy balance.
+    """Add the body's surge, the wheels' spin, the axles' fore-aft motion and bending and the runway's work to the
+    energy balance.
 
-    After :func:`engineering_channels`, in a landing with a forward speed (SPEC §8): in the
-    aircraft's frame the runway moves aft at the forward speed, so the tyres' drag does the work
-    ``∫ Σ D·V_x dt`` on the aircraft that the wheels, the bending and the skid take up.
+    After :func:`engineering_channels`, in a landing with a forward speed (SPEC §8), in the frame
+    that moves at the touchdown's forward speed ``V``: there the runway moves aft at ``V``, so the
+    tyres' drag does the work ``∫ Σ D·V dt`` on the aircraft, which the body's surge ``u − V``, the
+    axles' ``u − V − ẋ``, the wheels, the bending and the skid take up.
     """
     for j in range(m):
-        kinetic = 0.0
+        surge = Y[Q_SURGE * LANES + j] - P[P_FORWARD * LANES + j]
+        kinetic = spring_energy(P[P_MASS * LANES + j], surge)
         spring = 0.0
         for i in range(3):
             omega, xd = Y[(Q_OMEGA + i) * LANES + j], Y[(Q_AFT_V + i) * LANES + j]
             kinetic += (spring_energy(P[(P_WHEELS + i) * LANES + j] * P[(P_WHEEL_I + i) * LANES + j], omega)
-                        + spring_energy(P[(P_AFT_M + i) * LANES + j], xd))
+                        + spring_energy(P[(P_AFT_M + i) * LANES + j], surge - xd))
             spring += spring_energy(P[(P_AFT_K + i) * LANES + j], Y[(Q_AFT + i) * LANES + j])
         ground = Y[Q_GROUND * LANES + j]
         AUX[C_EKIN * LANES + j] += kinetic

@@ -113,6 +113,7 @@ def _physical_columns(P, model: TouchdownModel, sample_dt: float) -> None:
     P[:, col.P_PHYSICAL] = 1.0 if model.physical else 0.0
     P[:, col.P_OLEO_ANY] = oleo.any(axis=1)
     P[:, col.P_ROLLING] = 1.0 if model.rolling else 0.0
+    P[:, col.P_ARM] = model.aircraft.cg_height if model.rolling else 0.0
     P[:, col.P_GRAVITY] = model.gravity
     P[:, col.P_LIFT] = model.lift_weight / model.mass[0]
     P[:, col.P_KSTOP:col.P_KSTOP + 3] = np.where(np.isfinite(model.stroke) | oleo, model.stop_stiffness, 0.0)

@@ -43,12 +43,12 @@ from activegear.sim._columns import (
     P_KI, P_KP, P_KS, P_KSTOP, P_KT, P_LIFT, P_LIFT_END, P_LIFT_START, P_LIFT_T, P_LMAX, P_LOOP, P_MASS, P_MINV,
     P_OLEO, P_ORIFICE, P_PIN_A, P_PIN_D, P_PIN_K, P_PIN_X, P_QC, P_REBOUND, P_RUNWAY, P_STROKE, P_TOPOUT, P_TOPOUT_C, P_TOPOUT_K, Q_ACT, Q_DISS, Q_HYD,
     Q_LIFT, P_AFT_C, P_AFT_K, P_AFT_M, P_FORWARD, P_MU, P_ROLL_R, P_SKID_V, P_WHEEL_I, P_WHEELS, Q_AFT, Q_AFT_V,
-    Q_GROUND, Q_OMEGA, P_BRAKE, P_ROLL_RES,
+    Q_GROUND, Q_OMEGA, P_BRAKE, P_ROLL_RES, P_ARM, Q_SURGE, KIN_PITCH, KIN_DRAG, KIN_SKID,
 )
 
 #: A hash of the sources this module's compiled code depends on (see ``_stamp``): numba's cache of
 #: this file is renewed only when this file changes. ``python -m activegear.sim._stamp --write``.
-SOURCES_STAMP = "7edf9ea52c27b5af"
+SOURCES_STAMP = "e9822e32ae27e50d"
 
 NEWTON_MAXIT = 40
 #: Newton passes over all lanes; lanes still searching after them finish one by one.
@@ -465,36 +465,74 @@ def _forces(P, KIN, LW, Y, DY, AUX, m, active, physical, energy, with_aux):
 
 
 @njit(cache=True, error_model="numpy")
-def _rolling(P, Y, KIN, DY, AUX, m, energy, with_aux):
-    """The wheels' spin and the axles' fore-aft motion at the forward speed (SPEC §8), after :func:`_forces`.
+def _ground_drag(P, Y, KIN, m, active):
+    """The tyres' drag (SPEC §8) and its pitching moment about the centre of gravity, before the actuators' loop.
 
-    Per gear, with the vertical load ``V`` the tyre force, the skid velocity
-    ``v_s = V_x − ẋ − ω·r`` (the forward speed less the axle's aft rate and the tyre's rim speed)
-    gives the drag ``D`` (``laws.tyre_drag``); ``wheels·I·ω̇ = D·r − T`` with the rolling resistance's and
-    the main gears' brake torque ``T`` (``laws.wheel_torque``), and the axle's effective mass
-    ``m_x·ẍ = D − k_x·x − c_x·ẋ`` against the gear's fore-aft bending. With ``energy`` the skid's and
-    the bending damper's and the torque's power join the dissipated power and ``Σ D·V_x`` is the runway's work.
+    Per gear the skid velocity ``v_s = u + h·θ̇ − ẋ − ω·r`` of the contact patch (the body's forward
+    speed ``u``, the contact's fore-aft motion from the pitch rate at the arm ``h`` below the centre
+    of gravity, less the axle's aft rate and the tyre's rim speed) gives the drag ``D``
+    (``laws.tyre_drag``); ``Σ D`` acts aft at the runway, ``h`` below the centre of gravity: the
+    pitch acceleration ``−h·Σ D/I_θ`` (nose down). It is known before the loop: it joins the
+    struts' relative accelerations in the active struts' command.
+    """
+    for j in range(m):
+        mu, scale = P[P_MU * LANES + j], P[P_SKID_V * LANES + j]
+        arm = P[P_ARM * LANES + j]
+        contact = Y[Q_SURGE * LANES + j] + arm * Y[7 * LANES + j]  # the body's forward speed at the runway
+        total = 0.0
+        for i in range(3):
+            skid = (contact - Y[(Q_AFT_V + i) * LANES + j]
+                    - Y[(Q_OMEGA + i) * LANES + j] * P[(P_ROLL_R + i) * LANES + j])
+            drag = tyre_drag(mu, scale, KIN[(KIN_FT + i) * LANES + j], skid)[0]
+            KIN[(KIN_DRAG + i) * LANES + j] = drag
+            KIN[(KIN_SKID + i) * LANES + j] = skid
+            total += drag
+        pitch = -arm * total * P[(P_MINV + 1) * LANES + j]
+        KIN[KIN_PITCH * LANES + j] = pitch
+        if active:  # the strut's relative acceleration B[i, θ]·θ̈ in the derivative term
+            for i in range(3):
+                KIN[(KIN_U + i) * LANES + j] += P[(P_KD + i) * LANES + j] * P[(P_B + 3 * i + 1) * LANES + j] * pitch
+
+
+@njit(cache=True, error_model="numpy")
+def _rolling(P, Y, KIN, DY, AUX, m, energy, with_aux):
+    """The wheels' spin, the axles' fore-aft motion and the body's surge and pitch from the drag (SPEC §8), after
+    :func:`_forces`.
+
+    With the drag ``D`` of :func:`_ground_drag`: ``wheels·I·ω̇ = D·r − T`` with the rolling
+    resistance's and the main gears' brake torque ``T`` (``laws.wheel_torque``); the axle's
+    effective mass moves with the body's surge, ``m_x·(u̇ − ẍ) = k_x·x + c_x·ẋ − D`` against the
+    gear's fore-aft bending ``x`` (positive aft), and the bending decelerates the body,
+    ``M·u̇ = −Σ (k_x·x + c_x·ẋ)``; the drag's pitch acceleration joins ``θ̈``. With ``energy`` the
+    skid's and the bending damper's and the torque's power join the dissipated power, and ``Σ D·V``
+    at the touchdown's forward speed ``V`` is the runway's work in the frame that moves at it.
     """
     for j in range(m):
         speed = P[P_FORWARD * LANES + j]
-        mu, scale = P[P_MU * LANES + j], P[P_SKID_V * LANES + j]
         resistance, brake = P[P_ROLL_RES * LANES + j], P[P_BRAKE * LANES + j]
         ground = 0.0
         dissipated = 0.0
+        load = 0.0
+        for i in range(3):
+            load += linear_strut_force(P[(P_AFT_K + i) * LANES + j], P[(P_AFT_C + i) * LANES + j],
+                                       Y[(Q_AFT + i) * LANES + j], Y[(Q_AFT_V + i) * LANES + j])[0]
+        surge = -load * P[P_MINV * LANES + j]
+        DY[Q_SURGE * LANES + j] = surge
+        DY[7 * LANES + j] += KIN[KIN_PITCH * LANES + j]
         for i in range(3):
             omega, x, xd = Y[(Q_OMEGA + i) * LANES + j], Y[(Q_AFT + i) * LANES + j], Y[(Q_AFT_V + i) * LANES + j]
             radius = P[(P_ROLL_R + i) * LANES + j]
             vertical = KIN[(KIN_FT + i) * LANES + j]
-            drag, skid_power = tyre_drag(mu, scale, vertical, speed - xd - omega * radius)
+            drag = KIN[(KIN_DRAG + i) * LANES + j]
             torque, torque_power = wheel_torque(resistance, vertical, radius, brake if i > 0 else 0.0, omega)
             bending, bending_power = linear_strut_force(P[(P_AFT_K + i) * LANES + j], P[(P_AFT_C + i) * LANES + j],
                                                         x, xd)
             DY[(Q_OMEGA + i) * LANES + j] = (drag * radius - torque) / (P[(P_WHEELS + i) * LANES + j]
                                                                          * P[(P_WHEEL_I + i) * LANES + j])
             DY[(Q_AFT + i) * LANES + j] = xd
-            DY[(Q_AFT_V + i) * LANES + j] = (drag - bending) / P[(P_AFT_M + i) * LANES + j]
+            DY[(Q_AFT_V + i) * LANES + j] = (drag - bending) / P[(P_AFT_M + i) * LANES + j] + surge
             ground += drag * speed
-            dissipated += skid_power + bending_power + torque_power
+            dissipated += drag * KIN[(KIN_SKID + i) * LANES + j] + bending_power + torque_power
             if with_aux:
                 AUX[(C_DRAG + i) * LANES + j] = drag
                 AUX[(C_WHEEL + i) * LANES + j] = omega
@@ -545,6 +583,8 @@ def rhs(P, Y, DY, AUX, lane, work, kind, m, time, with_aux):
         _kinematics_physical(P, Y, KIN, m, oleo, t0, frac, STEP)
     else:
         _kinematics(P, Y, LATCH, KIN, m, unilateral)
+    if rolling:
+        _ground_drag(P, Y, KIN, m, active)
     failed = 0
     if active:
         NEWT = work[WORK_NEWTON]

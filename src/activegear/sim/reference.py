@@ -45,9 +45,10 @@ N_STATE = 26  # q, q̇, the W_k filter (8), dissipated energy, lift work, actuat
 _FILTER = slice(12, 20)
 _DISS, _LIFT, _ACT = 20, 21, 22
 _HYD = slice(23, 26)
-#: with a forward speed (SPEC §8) ten more: wheel speeds (3), axle fore-aft deflections (3) and rates (3), ground work
-N_ROLLING = 36
-_OMEGA, _AFT, _AFT_V, _GROUND = slice(26, 29), slice(29, 32), slice(32, 35), 35
+#: with a forward speed (SPEC §8) eleven more: wheel speeds (3), axle fore-aft deflections (3) and rates (3), ground
+#: work, the body's forward speed
+N_ROLLING = 37
+_OMEGA, _AFT, _AFT_V, _GROUND, _SURGE = slice(26, 29), slice(29, 32), slice(32, 35), 35, 36
 #: 14 CFR §25.473(e): the tyre-runway friction coefficient need not exceed 0.8
 _FRICTION_CAP = 0.8
 #: SPEC §7: an end stop's default stiffness is 100 times the strut's at full extension (an oleo strut's
@@ -140,6 +141,7 @@ class _Model:
         self.radius = np.array(ac.rolling_radius.as_tuple())
         self.k_aft, self.c_aft, self.m_aft = (np.array(getattr(ac, f).as_tuple()) for f in
                                               ("fore_aft_stiffness", "fore_aft_damping", "fore_aft_mass"))
+        self.arm = ac.cg_height  # the runway below the centre of gravity, where the drag acts
         self.wk = wk_state_space()
         # initial state (SPEC §3, §7)
         y0 = np.zeros(12)
@@ -156,6 +158,8 @@ class _Model:
             self.runway = np.zeros(3)
         self.y0 = np.zeros(self.n_state)  # the wheels at rest, the axles undeflected
         self.y0[:12] = y0
+        if self.rolling:
+            self.y0[_SURGE] = self.speed
         self.energy0 = 0.5 * float(self.m @ y0[6:] ** 2) - self.g * float(self.m[0] * y0[0] + self.m[3:] @ y0[3:6])
         self.guess = np.zeros(6)
         self.eye = np.eye(6)
@@ -264,6 +268,8 @@ class _Model:
         lift = self.lift(t) if self.physical else 0.0
         base[0] += self.m[0] * self.g - lift
         base[3:] += self.m[3:] * self.g
+        if self.rolling:  # the drag at the runway, below the centre of gravity, pitches the body nose down
+            base[1] -= self.arm * self.drag(y, ft)[0].sum()
         command = self.kp * rv + self.ki * rd  # the valve command without its acceleration term
 
         def valve(qdd):
@@ -327,16 +333,25 @@ class _Model:
             self.wheels(y, ft, rates, channels)
         return qdd, rates, channels
 
+    def drag(self, y, ft):
+        """SPEC §8: the tyre's drag ``μ(v_s)·V`` at the skid velocity ``v_s = u + h·θ̇ − ẋ − ω·r`` of its contact
+        (the body's forward speed and the pitch rate's at the runway ``h`` below the centre of gravity, less the
+        axle's aft rate and the rim speed), and ``v_s``."""
+        skid = y[_SURGE] + self.arm * y[7] - y[_AFT_V] - y[_OMEGA] * self.radius
+        return self.mu_max * np.tanh(skid / self.skid_scale) * ft, skid
+
     def wheels(self, y, ft, rates, channels):
-        """SPEC §8: the tyre's drag ``μ(v_s)·V`` spins the wheel, ``wheels·I·ω̇ = D·r − T``, and bends the gear aft,
-        ``m_x·ẍ = D − k_x·x − c_x·ẋ``, at the skid velocity ``v_s = V_x − ẋ − ω·r``."""
+        """SPEC §8: the drag spins the wheel, ``wheels·I·ω̇ = D·r − T``, and bends the gear aft, its axle's effective
+        mass moving with the body's surge, ``m_x·(u̇ − ẍ) = k_x·x + c_x·ẋ − D``; the bending decelerates the body,
+        ``M·u̇ = −Σ(k_x·x + c_x·ẋ)``. (The drag's pitching moment is in the accelerations already.)"""
         omega, x, xd = y[_OMEGA], y[_AFT], y[_AFT_V]
-        skid = self.speed - xd - omega * self.radius
-        drag = self.mu_max * np.tanh(skid / self.skid_scale) * ft
+        drag, skid = self.drag(y, ft)
         # rolling resistance μ_r·V·r and a brake that fades over 1 rad/s as the wheel stops
         torque = self.resistance * ft * self.radius + self.brake * np.tanh(omega / 1.0)
+        bending = self.k_aft * x + self.c_aft * xd
+        surge = -bending.sum() / self.m[0]
         rates.update(omega=(drag * self.radius - torque) / self.rotary, aft=xd,
-                     aft_v=(drag - self.k_aft * x - self.c_aft * xd) / self.m_aft, ground=self.speed * drag.sum())
+                     aft_v=surge + (drag - bending) / self.m_aft, ground=self.speed * drag.sum(), surge=surge)
         rates["diss"] += float(drag @ skid + self.c_aft @ xd ** 2 + torque @ omega)
         channels.update(drag=drag, wheel=omega, aft=x, ground_work=y[_GROUND])
 
@@ -354,6 +369,7 @@ class _Model:
         dy[_HYD] = r["hyd"]
         if self.rolling:
             dy[_OMEGA], dy[_AFT], dy[_AFT_V], dy[_GROUND] = r["omega"], r["aft"], r["aft_v"], r["ground"]
+            dy[_SURGE] = r["surge"]
         return dy
 
     def energies(self, y, channels):
@@ -373,8 +389,11 @@ class _Model:
             spring += 0.5 * float(self.kt @ channels["delta"] ** 2)
         if self.oleo.any():
             spring += float(self.gas_energy(rd).sum())
-        if self.rolling:  # the wheels' spin, the axles' fore-aft motion and the gears' bending
-            kinetic += 0.5 * float(self.rotary @ y[_OMEGA] ** 2 + self.m_aft @ y[_AFT_V] ** 2)
+        if self.rolling:  # the body's surge, the wheels' spin, the axles' fore-aft motion and the gears' bending,
+            # in the frame moving at the touchdown's forward speed (where the runway does the work Σ D·V)
+            surge = y[_SURGE] - self.speed
+            kinetic += 0.5 * float(self.m[0] * surge ** 2 + self.rotary @ y[_OMEGA] ** 2
+                                   + self.m_aft @ (surge - y[_AFT_V]) ** 2)
             spring += 0.5 * float(self.k_aft @ y[_AFT] ** 2)
         return dict(kinetic=kinetic, potential=potential, spring=spring, dissipated=y[_DISS], lift_work=y[_LIFT],
                     actuator_work=y[_ACT], hydraulic=y[_HYD].copy())
