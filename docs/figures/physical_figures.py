@@ -63,6 +63,11 @@ def spin_up_spring_back():
                               label=f"{speed:g} m/s")
             axes[2, col].plot(t, resp.channel(f"fore_aft_deflection_{gear}")[0] * 1e3, "C2" + style, lw=1.3,
                               label=f"{speed:g} m/s")
+        # the same landing without friction: the drag's pitching moment moves the vertical loads
+        free = simulate(ac, dataclasses.replace(sc, tyre_friction=0.0), design, sample_rate=10000.0,
+                        output_rate=10000.0)
+        axes[0, col].plot(free.t * 1e3, free.channel(f"vertical_force_{gear}")[0] / 1e3, color="0.6", lw=1.0,
+                          label="vertical, no friction (any speed)")
         name = "left main" if gear == "left" else "nose"
         axes[0, col].set_title(f"{name} gear")
         axes[0, col].set_ylabel("ground load [kN]")

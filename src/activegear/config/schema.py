@@ -548,7 +548,8 @@ class Aircraft(_Checked):
     takeoff_mass: float = _f("kg", "positive", "Design take-off mass, as the sprung mass (certify).",
                              default=math.nan, model=_CERTIFY)
     cg_height: float = _f("m", "positive", "Centre of gravity above the ground, gear static (the nose gear's "
-                          "drop weight, former §25.725(b)(2)).", default=math.nan, model=_CERTIFY)
+                          "drop weight, former §25.725(b)(2); with a forward speed, the drag's arm about the "
+                          "centre of gravity).", default=math.nan, model=_CERTIFY)
     limits: Limits | None = _table(Limits, "Strokes, limit loads and load factor of the landing cases (certify).",
                                    default=None, model=_CERTIFY)
 
