@@ -112,6 +112,7 @@ def test_the_energy_balance_closes_with_the_skid_and_the_runways_work(landing):
 @pytest.mark.parametrize("aircraft, design, changes", [
     ("a320", "passive", {}), ("a320-oleo", "oleo", {}),
     ("a320", "passive", dict(rolling_resistance=0.02, brake_torque=2e4)),
+    ("a320-oleo", "oleo-ba2", {}),  # the drag's pitch acceleration in the active struts' derivative term
 ])
 def test_kernel_matches_the_reference_on_every_new_peak(aircraft, design, changes):
     ac, d = load_aircraft(aircraft), load_design(design)
@@ -119,7 +120,7 @@ def test_kernel_matches_the_reference_on_every_new_peak(aircraft, design, change
     resp = simulate(ac, sc, d, output_rate=1000.0)  # every sample of the reference's grid
     _, ref = reference_solution(ac, sc, d)
     for name, key in (("drag_force", "drag"), ("wheel_speed", "wheel"), ("fore_aft_deflection", "aft"),
-                      ("vertical_force", "ft")):  # the drag's pitching moment moves the vertical loads
+                      ("vertical_force", "ft"), ("active_force", "f")):  # the drag's moment moves these
         k = channels(resp, name)
         scale = np.abs(ref[key]).max(axis=0)
         assert np.abs(k.max(axis=1) - ref[key].max(axis=0)).max() <= PEAK_TOL * scale.max(), name
