@@ -110,7 +110,8 @@ class TouchdownModel:
     physical : bool
         The physical touchdown (SPEC §7): gravity, lift decay, unilateral tyres, strut limits.
     rolling : bool
-        The physical touchdown at a forward speed (SPEC §8): the wheels spin up, the gears bend fore-aft.
+        The physical touchdown at a forward speed (SPEC §8): the wheels spin up, the gears bend fore-aft, the
+        drag decelerates the body and pitches it about its centre of gravity.
     gravity : float
         [m/s²]; 0 in the paper's model.
     lift_weight : float
