@@ -389,9 +389,11 @@ ForeAftDamping = _gear_table("ForeAftDamping", "N·s/m", "nonnegative", "Fore-af
                              "axle [N·s/m].")
 ForeAftMass = _gear_table("ForeAftMass", "kg", "positive", "Effective mass of each gear moving fore-aft with its "
                           "axle [kg].")
+CorneringStiffness = _gear_table("CorneringStiffness", "1/rad", "positive", "Cornering stiffness of each gear's "
+                                 "tyres per unit vertical load [1/rad]: the side force's slope in the slip angle.")
 #: the aircraft fields a forward speed needs, each a table of one value per gear
 ROLLING_FIELDS = ("wheels", "wheel_inertia", "rolling_radius", "fore_aft_stiffness", "fore_aft_damping",
-                  "fore_aft_mass")
+                  "fore_aft_mass", "cornering_stiffness")
 
 
 def _rolling(column: str) -> dict:
@@ -543,6 +545,12 @@ class Aircraft(_Checked):
     fore_aft_mass: ForeAftMass = _table(ForeAftMass, "Effective mass moving fore-aft with the axle, kg, with a "
                                         "forward speed.", default=ForeAftMass(), unit="kg",
                                         model=_rolling("fore_aft_mass"))
+    cornering_stiffness: CorneringStiffness = _table(CorneringStiffness, "Cornering stiffness of the tyres per unit "
+                                                     "vertical load, 1/rad, with a forward speed.",
+                                                     default=CorneringStiffness(), unit="1/rad",
+                                                     model=_rolling("cornering_stiffness"))
+    yaw_inertia: float = _f("kg·m²", "positive", "Yaw moment of inertia, with a forward speed (sway and yaw).",
+                            default=math.nan, model=_model("yaw_inertia", fill=1.0, applies="rolling"))
     landing_mass: float = _f("kg", "positive", "Design landing mass, as the sprung mass of the landing cases "
                              "(certify, droptest).", default=math.nan, model=_CERTIFY)
     takeoff_mass: float = _f("kg", "positive", "Design take-off mass, as the sprung mass (certify).",
@@ -873,6 +881,11 @@ class Scenario(_Checked):
     brake_torque: float = _f("N·m", "nonnegative", "Brake torque on each main gear's wheels from touchdown (0: "
                              "brakes off); it fades as a wheel stops, T·tanh(ω/(1 rad/s)).", default=0.0,
                              model=_model("brake_torque"))
+    drift_speed: float = _f("m/s", "finite", "Sideways ground speed at touchdown, positive to the right (physical "
+                            "model, with a forward speed).", default=0.0, model=_model("drift_speed"))
+    crab_angle: float = _f("deg", "angle", "Heading at touchdown right of the runway's direction (physical model, "
+                           "with a forward speed): the tyres slip sideways at the forward speed.", default=0.0,
+                           model=_model("crab_angle"))
     description: str = _str("Free text.", default="", multiline=True)
 
     @property

@@ -217,6 +217,19 @@ BRAKE_SPEED = 1.0
 
 
 @njit(**_JIT)
+def cornering_force(mu_max, stiffness, vertical, slip_angle):
+    """Side force on the tyre [N], across its wheel and against its slip (SPEC §8): ``−μ·V·tanh(C·α/μ)``.
+
+    ``α`` [rad] the slip angle (the contact's velocity across the wheel over its velocity along it),
+    ``C`` [1/rad] the cornering stiffness per unit vertical load ``V`` [N]: the force grows as
+    ``C·V·α`` at small angles and saturates at the friction limit ``μ·V``, ``μ = min(μ_max, 0.8)``
+    as for the drag; none without friction.
+    """
+    mu = min(mu_max, FRICTION_CAP)
+    return -mu * vertical * math.tanh(stiffness * slip_angle / mu) if mu > 0.0 else 0.0
+
+
+@njit(**_JIT)
 def wheel_torque(rolling_resistance, vertical, radius, brake, omega):
     """Torque against a wheel's spin [N·m] and the power it dissipates [W] (SPEC §8).
 

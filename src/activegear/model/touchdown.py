@@ -217,6 +217,8 @@ class TouchdownModel:
             _paper_model_check(arrays, scenario)
         if scenario.rolling:
             _rolling_check(aircraft)
+        elif scenario.physical and (scenario.drift_speed != 0.0 or scenario.crab_angle != 0.0):
+            raise ConfigError(["scenario.forward_speed: a drift or a crab angle needs a forward speed"])
         qc, c1, c2 = actuator_coefficients(active, a["ka"], a["kb"], a["cd"], a["w"], a["rho"], g["psh"], g["psl"])
         y0, gaps, runway = initial_state(B, scenario)
         columns = parameter_columns(aircraft, scenario, arrays)
@@ -245,6 +247,8 @@ class TouchdownModel:
         total_mass = mass[0] + mass[3:].sum()
         with np.errstate(over="ignore", invalid="ignore"):  # an absurd sink speed: the kernel flags it
             energy0 = 0.5 * (mass * y0[6:] ** 2).sum() - gravity * (mass[0] * y0[0] + mass[3:] @ y0[3:6])
+        if scenario.rolling:  # the drift, in the frame moving at the forward speed
+            energy0 += 0.5 * mass[0] * scenario.drift_speed ** 2
         return cls(
             aircraft=aircraft, scenario=scenario, B=B, mass=mass, loop=(B / mass) @ B.T, columns=columns,
             active=active, qc=qc, c1=c1, c2=c2, valve_limit=valve_limit,
@@ -402,7 +406,8 @@ def _paper_model_check(arrays: DesignArrays, scenario: Scenario) -> None:
     ignore them."""
     what = ("an oleo-pneumatic strut" if arrays.oleo.any()
             else "a strut stroke limit" if np.isfinite(arrays.gear["stroke"]).any()
-            else "a forward speed" if scenario.forward_speed > 0.0 else None)
+            else "a forward speed" if scenario.forward_speed > 0.0
+            else "a drift or a crab angle" if scenario.drift_speed != 0.0 or scenario.crab_angle != 0.0 else None)
     if what is not None:
         raise ConfigError(Violation.of_argument("model", "paper", f"{what} needs the physical model",
                                                 '{expected} (scenario model = "physical"{flag[model]:, %s physical})'))
@@ -413,8 +418,8 @@ def _rolling_check(aircraft: Aircraft) -> None:
     drag pitches the body about its centre of gravity at its height (SPEC §8)."""
     missing = [f"aircraft.{name}.{gear}" for name in ROLLING_FIELDS
                for gear, value in zip(GEARS, getattr(aircraft, name).as_tuple()) if math.isnan(value)]
-    if math.isnan(aircraft.cg_height):  # the ground loads' arm about the centre of gravity
-        missing.append("aircraft.cg_height")
+    # the ground loads' arm about the centre of gravity, and the body's resistance to yaw
+    missing += [f"aircraft.{name}" for name in ("cg_height", "yaw_inertia") if math.isnan(getattr(aircraft, name))]
     if missing:
         raise ConfigError([f"{path}: missing (a forward speed spins the wheels and bends the gears)" for path in missing])
 

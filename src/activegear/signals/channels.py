@@ -90,7 +90,8 @@ def _build() -> dict[str, Channel]:
                                    ("tyre_compression", "m", K.C_DELTA, "Tyre compression"),
                                    ("drag_force", "N", K.C_DRAG, "Drag ground load (aft)"),
                                    ("wheel_speed", "rad/s", K.C_WHEEL, "Wheel speed"),
-                                   ("fore_aft_deflection", "m", K.C_AFT, "Axle fore-aft deflection (aft)")):
+                                   ("fore_aft_deflection", "m", K.C_AFT, "Axle fore-aft deflection (aft)"),
+                                   ("side_force", "N", K.C_SIDE, "Side ground load (outboard)")):
         for i, gear in enumerate(GEAR_NAMES):
             ch.append(Channel(f"{name}_{gear}", unit, row + i, label=f"{label}, {gear} gear", engineering=True))
     # the paper's tables: nose gear

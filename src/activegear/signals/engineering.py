@@ -35,13 +35,14 @@ actuator_power_peak        yes   W       largest hydraulic power ``|Q|·(psh −
 actuator_energy            yes   J       hydraulic energy ``∫ |Q|·(psh − psl) dt``
 =========================  ====  ======  =====================================================================
 
-With a forward speed (the physical model's rolling wheels, SPEC §8) three more, per gear:
+With a forward speed (the physical model's rolling wheels, SPEC §8) four more, per gear:
 
 =========================  ====  ======  =====================================================================
 drag_force_peak            yes   N       largest drag load at the ground, aft: the spin-up's
 spring_back_peak           yes   N       largest forward load at the ground: the spring-back's (0: none)
 spin_up_time               yes   s       from the tyre's touchdown to its wheel's spin-up, when the drag first
                                          falls through zero (inf: not within the record)
+side_force_peak            yes   N       largest side load at the ground, either way (drift, crab, roll rate)
 =========================  ====  ======  =====================================================================
 """
 
@@ -103,6 +104,7 @@ ROLLING_MEASURES = {m.key: m for m in (
     EngineeringMeasure("drag_force_peak", "N", True, "Peak spin-up drag (aft)", "max", L.C_DRAG),
     EngineeringMeasure("spring_back_peak", "N", True, "Peak spring-back load (forward)"),
     EngineeringMeasure("spin_up_time", "s", True, "Spin-up time"),
+    EngineeringMeasure("side_force_peak", "N", True, "Peak side load (either way)"),
 )}
 
 
@@ -160,7 +162,8 @@ def engineering_measures(resp) -> dict[str, np.ndarray]:
     if model.rolling:
         values.update(drag_force_peak=vmax[:, per_gear(L.C_DRAG)],
                       spring_back_peak=np.maximum(-vmin[:, per_gear(L.C_DRAG)], 0.0),
-                      spin_up_time=ev[:, L.X_SPUN + np.arange(3)] - ev[:, L.X_TOUCHDOWN + np.arange(3)])
+                      spin_up_time=ev[:, L.X_SPUN + np.arange(3)] - ev[:, L.X_TOUCHDOWN + np.arange(3)],
+                      side_force_peak=np.maximum(vmax[:, per_gear(L.C_SIDE)], -vmin[:, per_gear(L.C_SIDE)]))
     return _masked(resp, values)
 
 

@@ -78,6 +78,10 @@ P_MU = kernel_column("tyre_friction")
 P_SKID_V = kernel_column("skid_velocity")
 P_ROLL_RES = kernel_column("rolling_resistance")
 P_BRAKE = kernel_column("brake_torque")   # 1: on each main gear
+P_CORNER = kernel_column("cornering_stiffness")
+P_YAW_I = kernel_column("yaw_inertia")
+P_DRIFT = kernel_column("drift_speed")
+P_CRAB = kernel_column("crab_angle")      # 1: [deg]
 # the model's quantities derived from the parameters
 P_C1 = _layout.at(3)
 P_C2 = _layout.at(3)
@@ -140,7 +144,10 @@ Q_AFT = 21     # 3: each axle's fore-aft deflection, positive aft [m]
 Q_AFT_V = 24   # 3: and its rate [m/s]
 Q_GROUND = 27  # work done on the tyres by the runway's motion relative to the aircraft so far (∫ Σ D·V dt)
 Q_SURGE = 28   # the body's forward speed [m/s], from the touchdown's, decelerated by the gears' fore-aft loads
-N_Y_ROLLING = 29
+Q_SWAY = 29    # its sideways speed over the runway, positive right [m/s]
+Q_YAW = 30     # its heading right of the runway's direction [rad]
+Q_YAW_RATE = 31
+N_Y_ROLLING = 32
 
 # ---------------------------------------------------------------- kinematics workspace rows, filled by the kinematics
 KIN_RD = 0     # 3: strut travel
@@ -154,7 +161,12 @@ KIN_LIFT = 16  # 1: lift acceleration of the body [m/s²]
 KIN_PITCH = 17  # 1: pitch acceleration of the tyres' drag below the centre of gravity [rad/s²]
 KIN_DRAG = 18   # 3: tyre drag, positive aft [N]
 KIN_SKID = 21   # 3: skid velocity of the tyre's contact patch [m/s]
-KIN_ROWS = 24
+KIN_SIDE = 24   # 3: side force across the wheel, positive right [N]
+KIN_SLIP = 27   # 3: the contact's velocity across the wheel, positive right [m/s]
+KIN_ROLL = 30   # 1: roll acceleration of the ground loads below the centre of gravity [rad/s²]
+KIN_SWAY = 31   # 1: sideways acceleration of the body [m/s²]
+KIN_YAW = 32    # 1: yaw acceleration [rad/s²]
+KIN_ROWS = 33
 
 #: Measure kinds of the early-stopping weights (n, N_KINDS, N_CH): ITAE, peak |x|, RMS, maximum.
 N_KINDS = 4

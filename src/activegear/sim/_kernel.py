@@ -31,6 +31,7 @@ from activegear.sim._cost import partial_cost as _partial_cost
 from activegear.sim._columns import (
     LANES, N_EXTRA, N_PARAM, N_PHI, N_Q, N_WK, N_Y, N_Y_ROLLING, P_ACTIVE, P_BOUND, P_EXACT, P_OLEO_ANY, P_PHI,
     P_PHYSICAL, P_ROLLING, P_RUNWAY, P_UNILATERAL, Q_DISS, X_BOTTOM, X_PREV_PD, X_TOUCHDOWN, P_FORWARD, Q_SURGE,
+    P_DRIFT, P_CRAB, Q_SWAY, Q_YAW,
 )
 from activegear.sim._engineering import engineering_channels, events, rolling_energy, rolling_events
 from activegear.sim._rhs import WORK_FAIL, WORK_FILTER, rhs, workspace
@@ -39,7 +40,7 @@ __all__ = ["LANES", "N_EXTRA", "N_PARAM", "N_PHI", "simulate_batch"]
 
 #: A hash of the sources this module's compiled code depends on (see ``_stamp``): numba's cache of
 #: this file is renewed only when this file changes. ``python -m activegear.sim._stamp --write``.
-SOURCES_STAMP = "45bfcc152cace355"
+SOURCES_STAMP = "444e3da0b9aa9d9a"
 
 BOUND_ANGLE = 1.0   # rad
 #: Samples between two checks of the partial cost against a row's bound.
@@ -200,7 +201,9 @@ def _start(rows, params, y0, nsub, dt_sample, lanes, ROW, LSTATUS, LEND):
             P[r * LANES + j] = params[i, r]
         for k in range(N_Y_ROLLING):  # the wheels start at rest, the axles undeflected
             Y[k * LANES + j] = y0[i, k] if k < N_Q else 0.0
-        Y[Q_SURGE * LANES + j] = P[P_FORWARD * LANES + j]  # at the touchdown's forward speed
+        Y[Q_SURGE * LANES + j] = P[P_FORWARD * LANES + j]  # at the touchdown's forward speed, drift and crab
+        Y[Q_SWAY * LANES + j] = P[P_DRIFT * LANES + j]
+        Y[Q_YAW * LANES + j] = math.radians(P[P_CRAB * LANES + j])
         for k in range(3):
             LW[k * LANES + j] = 0.0
             LATCH[k * LANES + j] = 0.0

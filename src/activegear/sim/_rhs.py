@@ -32,10 +32,10 @@ from numba import njit
 from activegear.constants import ATMOSPHERIC_PRESSURE
 from activegear.model.laws import (
     actuator_force, bottom_stop_force, clip, damper_power, friction_force, gas_force, lift_factor, linear_strut_force,
-    hermite, linear_tyre_force, orifice_force, top_out_force, tyre_drag, tyre_force, wheel_torque,
+    hermite, linear_tyre_force, orifice_force, top_out_force, tyre_drag, tyre_force, wheel_torque, cornering_force,
 )
 from activegear.signals.layout import (
-    C_AFT, C_DRAG, C_F, C_FLOW, C_FS, C_FT, C_L, C_Q, C_QD, C_QDD, C_RA, C_RD, C_RV, C_WHEEL,
+    C_AFT, C_DRAG, C_F, C_FLOW, C_FS, C_FT, C_L, C_Q, C_QD, C_QDD, C_RA, C_RD, C_RV, C_WHEEL, C_SIDE,
 )
 from activegear.sim._columns import (
     KIN_FP, KIN_FT, KIN_LIFT, KIN_PD, KIN_RD, KIN_ROWS, KIN_RV, KIN_U, LANES, N_PIN, N_Q, N_WK, P_B, P_C1, P_C2, P_CS,
@@ -43,12 +43,13 @@ from activegear.sim._columns import (
     P_KI, P_KP, P_KS, P_KSTOP, P_KT, P_LIFT, P_LIFT_END, P_LIFT_START, P_LIFT_T, P_LMAX, P_LOOP, P_MASS, P_MINV,
     P_OLEO, P_ORIFICE, P_PIN_A, P_PIN_D, P_PIN_K, P_PIN_X, P_QC, P_REBOUND, P_RUNWAY, P_STROKE, P_TOPOUT, P_TOPOUT_C, P_TOPOUT_K, Q_ACT, Q_DISS, Q_HYD,
     Q_LIFT, P_AFT_C, P_AFT_K, P_AFT_M, P_FORWARD, P_MU, P_ROLL_R, P_SKID_V, P_WHEEL_I, P_WHEELS, Q_AFT, Q_AFT_V,
-    Q_GROUND, Q_OMEGA, P_BRAKE, P_ROLL_RES, P_ARM, Q_SURGE, KIN_PITCH, KIN_DRAG, KIN_SKID,
+    Q_GROUND, Q_OMEGA, P_BRAKE, P_ROLL_RES, P_ARM, Q_SURGE, KIN_PITCH, KIN_DRAG, KIN_SKID, P_CORNER, P_YAW_I, Q_SWAY,
+    Q_YAW, Q_YAW_RATE, KIN_SIDE, KIN_SLIP, KIN_ROLL, KIN_SWAY, KIN_YAW,
 )
 
 #: A hash of the sources this module's compiled code depends on (see ``_stamp``): numba's cache of
 #: this file is renewed only when this file changes. ``python -m activegear.sim._stamp --write``.
-SOURCES_STAMP = "e9822e32ae27e50d"
+SOURCES_STAMP = "a83f6c894df94493"
 
 NEWTON_MAXIT = 40
 #: Newton passes over all lanes; lanes still searching after them finish one by one.
@@ -465,51 +466,76 @@ def _forces(P, KIN, LW, Y, DY, AUX, m, active, physical, energy, with_aux):
 
 
 @njit(cache=True, error_model="numpy")
-def _ground_drag(P, Y, KIN, m, active):
-    """The tyres' drag (SPEC §8) and its pitching moment about the centre of gravity, before the actuators' loop.
+def _ground_loads(P, Y, KIN, m, active):
+    """The tyres' drag and side forces (SPEC §8) and their moments about the centre of gravity, before the actuators'
+    loop.
 
-    Per gear the skid velocity ``v_s = u + h·θ̇ − ẋ − ω·r`` of the contact patch (the body's forward
-    speed ``u``, the contact's fore-aft motion from the pitch rate at the arm ``h`` below the centre
-    of gravity, less the axle's aft rate and the tyre's rim speed) gives the drag ``D``
-    (``laws.tyre_drag``); ``Σ D`` acts aft at the runway, ``h`` below the centre of gravity: the
-    pitch acceleration ``−h·Σ D/I_θ`` (nose down). It is known before the loop: it joins the
-    struts' relative accelerations in the active struts' command.
+    The contact of gear ``i`` (at ``x_i`` ahead of the centre of gravity, ``y_i`` to the right, the
+    runway ``h`` below) moves over the runway at ``v_x = u − ẋ + h·θ̇ − y_i·ψ̇`` forward and
+    ``v_y = v + x_i·ψ̇ − h·φ̇`` sideways (the body's forward speed ``u`` less the axle's aft rate, its
+    sideways speed ``v``, yaw ``ψ``, pitch and roll rates); along the wheel, heading ``ψ``, that is
+    ``v_a = v_x + ψ·v_y`` and across it ``v_c = v_y − ψ·v_x``. The skid velocity ``v_a − ω·r`` gives the
+    drag ``D`` (``laws.tyre_drag``) aft along the wheel, the slip angle ``atan(v_c/v_a)`` the side force
+    ``F`` (``laws.cornering_force``) across it: on the aircraft ``F_x = −D − ψ·F`` forward and
+    ``F_y = F − ψ·D`` to the right. The pitch acceleration ``h·Σ F_x/I_θ`` (nose down under drag), the roll
+    ``−h·Σ F_y/I_φ`` are known before the loop and enter the active struts' derivative term; the
+    sway ``Σ F_y/M`` and the yaw ``Σ (x_i·F_y − y_i·F_x)/I_ψ`` are stored for :func:`_rolling`.
     """
     for j in range(m):
         mu, scale = P[P_MU * LANES + j], P[P_SKID_V * LANES + j]
         arm = P[P_ARM * LANES + j]
-        contact = Y[Q_SURGE * LANES + j] + arm * Y[7 * LANES + j]  # the body's forward speed at the runway
-        total = 0.0
+        u, v, psi, rate = (Y[Q_SURGE * LANES + j], Y[Q_SWAY * LANES + j], Y[Q_YAW * LANES + j],
+                           Y[Q_YAW_RATE * LANES + j])
+        pitching, rolling = arm * Y[7 * LANES + j], arm * Y[8 * LANES + j]
+        fx_sum = 0.0
+        fy_sum = 0.0
+        yaw = 0.0
         for i in range(3):
-            skid = (contact - Y[(Q_AFT_V + i) * LANES + j]
-                    - Y[(Q_OMEGA + i) * LANES + j] * P[(P_ROLL_R + i) * LANES + j])
-            drag = tyre_drag(mu, scale, KIN[(KIN_FT + i) * LANES + j], skid)[0]
+            x_i, y_i = -P[(P_B + 3 * i + 1) * LANES + j], P[(P_B + 3 * i + 2) * LANES + j]
+            vx = u - Y[(Q_AFT_V + i) * LANES + j] + pitching - y_i * rate
+            vy = v + x_i * rate - rolling
+            along, across = vx + psi * vy, vy - psi * vx
+            skid = along - Y[(Q_OMEGA + i) * LANES + j] * P[(P_ROLL_R + i) * LANES + j]
+            vertical = KIN[(KIN_FT + i) * LANES + j]
+            drag = tyre_drag(mu, scale, vertical, skid)[0]
+            side = cornering_force(mu, P[(P_CORNER + i) * LANES + j], vertical, math.atan2(across, along))
             KIN[(KIN_DRAG + i) * LANES + j] = drag
             KIN[(KIN_SKID + i) * LANES + j] = skid
-            total += drag
-        pitch = -arm * total * P[(P_MINV + 1) * LANES + j]
+            KIN[(KIN_SIDE + i) * LANES + j] = side
+            KIN[(KIN_SLIP + i) * LANES + j] = across
+            fx, fy = -drag - psi * side, side - psi * drag
+            fx_sum += fx
+            fy_sum += fy
+            yaw += x_i * fy - y_i * fx
+        pitch = arm * fx_sum * P[(P_MINV + 1) * LANES + j]
+        roll = -arm * fy_sum * P[(P_MINV + 2) * LANES + j]
         KIN[KIN_PITCH * LANES + j] = pitch
-        if active:  # the strut's relative acceleration B[i, θ]·θ̈ in the derivative term
+        KIN[KIN_ROLL * LANES + j] = roll
+        KIN[KIN_SWAY * LANES + j] = fy_sum * P[P_MINV * LANES + j]
+        KIN[KIN_YAW * LANES + j] = yaw / P[P_YAW_I * LANES + j]
+        if active:  # the strut's relative acceleration B[i, θ]·θ̈ + B[i, φ]·φ̈ in the derivative term
             for i in range(3):
-                KIN[(KIN_U + i) * LANES + j] += P[(P_KD + i) * LANES + j] * P[(P_B + 3 * i + 1) * LANES + j] * pitch
+                KIN[(KIN_U + i) * LANES + j] += P[(P_KD + i) * LANES + j] * (
+                    P[(P_B + 3 * i + 1) * LANES + j] * pitch + P[(P_B + 3 * i + 2) * LANES + j] * roll)
 
 
 @njit(cache=True, error_model="numpy")
 def _rolling(P, Y, KIN, DY, AUX, m, energy, with_aux):
-    """The wheels' spin, the axles' fore-aft motion and the body's surge and pitch from the drag (SPEC §8), after
-    :func:`_forces`.
+    """The wheels' spin, the axles' fore-aft motion and the body's surge, sway, yaw, pitch and roll from the ground
+    loads (SPEC §8), after :func:`_forces`.
 
-    With the drag ``D`` of :func:`_ground_drag`: ``wheels·I·ω̇ = D·r − T`` with the rolling
-    resistance's and the main gears' brake torque ``T`` (``laws.wheel_torque``); the axle's
-    effective mass moves with the body's surge, ``m_x·(u̇ − ẍ) = k_x·x + c_x·ẋ − D`` against the
+    With the drag ``D`` and side force ``F`` of :func:`_ground_loads`: ``wheels·I·ω̇ = D·r − T`` with the
+    rolling resistance's and the main gears' brake torque ``T`` (``laws.wheel_torque``); the axle's
+    effective mass moves with the body's surge, ``m_x·(u̇ − ẍ) = k_x·x + c_x·ẋ + F_x`` against the
     gear's fore-aft bending ``x`` (positive aft), and the bending decelerates the body,
-    ``M·u̇ = −Σ (k_x·x + c_x·ẋ)``; the drag's pitch acceleration joins ``θ̈``. With ``energy`` the
-    skid's and the bending damper's and the torque's power join the dissipated power, and ``Σ D·V``
-    at the touchdown's forward speed ``V`` is the runway's work in the frame that moves at it.
+    ``M·u̇ = −Σ (k_x·x + c_x·ẋ)``. With ``energy`` the skid's ``D·v_s``, the side slip's ``−F·v_c``, the
+    bending damper's and the torque's power join the dissipated power, and ``−Σ F_x·V`` at the
+    touchdown's forward speed ``V`` is the runway's work in the frame that moves at it.
     """
     for j in range(m):
         speed = P[P_FORWARD * LANES + j]
         resistance, brake = P[P_ROLL_RES * LANES + j], P[P_BRAKE * LANES + j]
+        psi = Y[Q_YAW * LANES + j]
         ground = 0.0
         dissipated = 0.0
         load = 0.0
@@ -518,25 +544,33 @@ def _rolling(P, Y, KIN, DY, AUX, m, energy, with_aux):
                                        Y[(Q_AFT + i) * LANES + j], Y[(Q_AFT_V + i) * LANES + j])[0]
         surge = -load * P[P_MINV * LANES + j]
         DY[Q_SURGE * LANES + j] = surge
+        DY[Q_SWAY * LANES + j] = KIN[KIN_SWAY * LANES + j]
+        DY[Q_YAW * LANES + j] = Y[Q_YAW_RATE * LANES + j]
+        DY[Q_YAW_RATE * LANES + j] = KIN[KIN_YAW * LANES + j]
         DY[7 * LANES + j] += KIN[KIN_PITCH * LANES + j]
+        DY[8 * LANES + j] += KIN[KIN_ROLL * LANES + j]
         for i in range(3):
             omega, x, xd = Y[(Q_OMEGA + i) * LANES + j], Y[(Q_AFT + i) * LANES + j], Y[(Q_AFT_V + i) * LANES + j]
             radius = P[(P_ROLL_R + i) * LANES + j]
             vertical = KIN[(KIN_FT + i) * LANES + j]
-            drag = KIN[(KIN_DRAG + i) * LANES + j]
+            drag, side = KIN[(KIN_DRAG + i) * LANES + j], KIN[(KIN_SIDE + i) * LANES + j]
+            aft = drag + psi * side  # -F_x: the ground's load on the aircraft, aft along the runway
             torque, torque_power = wheel_torque(resistance, vertical, radius, brake if i > 0 else 0.0, omega)
             bending, bending_power = linear_strut_force(P[(P_AFT_K + i) * LANES + j], P[(P_AFT_C + i) * LANES + j],
                                                         x, xd)
             DY[(Q_OMEGA + i) * LANES + j] = (drag * radius - torque) / (P[(P_WHEELS + i) * LANES + j]
                                                                          * P[(P_WHEEL_I + i) * LANES + j])
             DY[(Q_AFT + i) * LANES + j] = xd
-            DY[(Q_AFT_V + i) * LANES + j] = (drag - bending) / P[(P_AFT_M + i) * LANES + j] + surge
-            ground += drag * speed
-            dissipated += drag * KIN[(KIN_SKID + i) * LANES + j] + bending_power + torque_power
+            DY[(Q_AFT_V + i) * LANES + j] = (aft - bending) / P[(P_AFT_M + i) * LANES + j] + surge
+            ground += aft * speed
+            dissipated += (drag * KIN[(KIN_SKID + i) * LANES + j] - side * KIN[(KIN_SLIP + i) * LANES + j]
+                           + bending_power + torque_power)
             if with_aux:
-                AUX[(C_DRAG + i) * LANES + j] = drag
+                AUX[(C_DRAG + i) * LANES + j] = aft
                 AUX[(C_WHEEL + i) * LANES + j] = omega
                 AUX[(C_AFT + i) * LANES + j] = x
+                # the runway axes' side load, outboard: to the left for the left gear
+                AUX[(C_SIDE + i) * LANES + j] = (side - psi * drag) * (-1.0 if i == 1 else 1.0)
         if energy:
             DY[Q_DISS * LANES + j] += dissipated
             DY[Q_GROUND * LANES + j] = ground
@@ -584,7 +618,7 @@ def rhs(P, Y, DY, AUX, lane, work, kind, m, time, with_aux):
     else:
         _kinematics(P, Y, LATCH, KIN, m, unilateral)
     if rolling:
-        _ground_drag(P, Y, KIN, m, active)
+        _ground_loads(P, Y, KIN, m, active)
     failed = 0
     if active:
         NEWT = work[WORK_NEWTON]
