@@ -105,12 +105,15 @@ def simulate(design, aircraft, config_file, sample_rate, output_rate, json_, out
     ac = aircraft_from_option(case["aircraft"])
     sc = _scenario(scenario_kw)
     designs = designs_from_options(case["design"])
-    resp = run(ac, sc, designs, sample_rate=sample_rate, output_rate=output_rate, record=out_dir is not None)
+    # a rolling landing's load combinations need the channels on the measure grid
+    rate = sample_rate if sc.rolling and out_dir is None else output_rate
+    resp = run(ac, sc, designs, sample_rate=sample_rate, output_rate=rate, record=out_dir is not None or sc.rolling)
+    combinations = _load_combinations(resp, designs)
     if out_dir is not None:  # only now: a run that raises (bad rates, say) leaves no folder behind
         prepare_output_dir(out_dir)
-        _write_simulation(resp, out_dir)
+        _write_simulation(resp, out_dir, combinations)
     if json_:
-        docs = [resp.to_dict(i) for i in range(len(resp))]
+        docs = _documents(resp, combinations)
         doc = docs[0] if len(docs) == 1 else {"schema_version": docs[0]["schema_version"], "results": docs}
         sys.stdout.write(json.dumps(doc, indent=2, allow_nan=False) + "\n")
     else:
@@ -118,6 +121,11 @@ def simulate(design, aircraft, config_file, sample_rate, output_rate, json_, out
 
         print_table(measures_rich_table(resp), key=2)
         print_table(engineering_rich_table(resp), key=2)
+        if combinations:
+            from activegear.report.tables import load_combinations_rich_table
+
+            for name, table in zip(resp.names, combinations):
+                print_table(load_combinations_rich_table(table, name), key=2)
         if out_dir is not None:
             err.print(f"wrote {out_dir}/metrics.json, timeseries_*.csv and response.png")
     if resp.diverged.any():
@@ -127,11 +135,39 @@ def simulate(design, aircraft, config_file, sample_rate, output_rate, json_, out
         raise click.exceptions.Exit(_exit.FAILED)
 
 
-def _write_simulation(resp, out_dir: Path) -> None:
+def _load_combinations(resp, designs) -> list:
+    """Each design's load combinations (a rolling landing), from channels recorded on the measure grid.
+
+    Recorded at another rate (``--out`` with its ``--output-rate``), the extremes would
+    miss the peaks: the landing is then flown again, recorded at the sample rate.
+    Empty without a forward speed.
+    """
+    from activegear.signals import load_combinations
+    from activegear.sim import simulate as run
+
+    if not resp.model.rolling:
+        return []
+    fine = resp
+    if resp.output_rate != resp.sample_rate:
+        fine = run(resp.aircraft, resp.scenario, designs, sample_rate=resp.sample_rate,
+                   output_rate=resp.sample_rate, record=True)
+    return [load_combinations(fine, i) for i in range(len(resp))]
+
+
+def _documents(resp, combinations: list) -> list[dict]:
+    from activegear.signals import load_combinations_to_dict
+
+    docs = [resp.to_dict(i) for i in range(len(resp))]
+    for doc, table in zip(docs, combinations):
+        doc["load_combinations"] = load_combinations_to_dict(table)
+    return docs
+
+
+def _write_simulation(resp, out_dir: Path, combinations: list) -> None:
     from activegear.files import atomic_write_text
     from activegear.report.figures import response_figure, save_figure
 
-    docs = [resp.to_dict(i) for i in range(len(resp))]
+    docs = _documents(resp, combinations)
     atomic_write_text(out_dir / "metrics.json", json.dumps(docs[0] if len(docs) == 1 else {"results": docs},
                                                            indent=2, allow_nan=False) + "\n")
     for i, name in enumerate(resp.names):

@@ -56,6 +56,20 @@ def engineering_rich_table(resp):
     return table
 
 
+def load_combinations_rich_table(table, design: str):
+    """rich Table of one design's load combinations (:func:`activegear.signals.load_combinations`), in ms and kN."""
+    from rich.table import Table
+
+    out = Table(title=f"Load combinations, {design} (drag aft, side outboard)", title_justify="left")
+    for name in ("gear", "condition", "time [ms]", "vertical [kN]", "drag [kN]", "side [kN]"):
+        out.add_column(name, justify="left" if name in ("gear", "condition") else "right")
+    for row in table.itertuples(index=False):
+        t, v, d, s = row[2:]
+        ok = bool(np.isfinite([t, v, d, s]).all())
+        out.add_row(row[0], row[1], _fmt(1e3 * t, ok), *[_fmt(1e-3 * x, ok) for x in (v, d, s)])
+    return out
+
+
 #: magnitudes below this (SI units) are rounding, e.g. the roll of a symmetric landing, and print as 0
 ROUNDING = 1e-12
 
