@@ -65,8 +65,19 @@ def load_combinations(resp, index: int = 0):
 
 
 def load_combinations_to_dict(table) -> dict:
-    """JSON-safe form of :func:`load_combinations`'s table: ``{gear: {condition: {time_s, vertical_N, drag_N,
-    side_N}}}``, ``null`` for NaN."""
+    """JSON-safe form of a :func:`load_combinations` table (the ``load_combinations`` key of ``simulate --json``).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        As :func:`load_combinations` returns it.
+
+    Returns
+    -------
+    dict
+        ``{gear: {condition: {"time_s", "vertical_N", "drag_N", "side_N"}}}`` in s and N,
+        None for NaN; empty for an empty table (a landing without forward speed).
+    """
     doc: dict = {}
     for row in table.itertuples(index=False):
         cell = dict(zip(("time_s", "vertical_N", "drag_N", "side_N"),
