@@ -108,3 +108,13 @@ def test_simulate_json_without_forward_speed_has_no_load_combinations(capsys):
     code = main(["simulate", "--model", "physical", "--duration", "0.2", "--json"])
     assert code == 0
     assert "load_combinations" not in json.loads(capsys.readouterr().out)
+
+
+def test_simulate_out_flies_the_combinations_on_the_measure_grid(tmp_path):
+    """``--out`` records at 100 Hz: its metrics.json's combinations still hold the engineering measures' extremes."""
+    out = tmp_path / "run"
+    code = main(["simulate", "--model", "physical", "--forward-speed", "70", "--duration", "0.3", "--out", str(out)])
+    assert code == 0
+    doc = json.loads((out / "metrics.json").read_text())
+    for g in GEARS:
+        assert doc["load_combinations"][g]["spin-up"]["drag_N"] == doc["engineering"]["drag_force_peak"][g]
