@@ -10,7 +10,7 @@ import pytest
 from activegear.cli.app import main
 from activegear.config import load_aircraft, load_design, load_scenario
 from activegear.errors import ConfigError
-from activegear.model.laws import BRAKE_SPEED
+from activegear.model.laws import BRAKE_SPEED, FRICTION_CAP, tyre_drag
 from activegear.sim import simulate
 from activegear.sim.reference import reference_solution
 
@@ -130,6 +130,28 @@ def test_kernel_matches_the_reference_on_every_new_peak(aircraft, design, change
     assert abs(pitch.max() - ref_pitch.max()) <= PEAK_TOL * scale
     assert abs(pitch.min() - ref_pitch.min()) <= PEAK_TOL * scale
     assert np.abs(ref["residual"]).max() < 1e-6 * ref["ground_work"][-1]
+
+
+@pytest.mark.parametrize("mu_max", [0.3, 0.8, 1.0])
+@pytest.mark.parametrize("skid", [-4.0, 0.5, 3.0, 40.0])
+def test_the_tyre_drag_is_its_closed_form_held_to_the_cap(mu_max, skid):
+    drag, power = tyre_drag.py_func(mu_max, 3.0, 2e5, skid)
+    mu = min(mu_max, 0.8) * math.tanh(skid / 3.0)
+    assert drag == pytest.approx(mu * 2e5, rel=1e-12)
+    assert power == pytest.approx(mu * 2e5 * skid, rel=1e-12)
+    assert abs(drag) <= FRICTION_CAP * 2e5
+
+
+def test_a_friction_above_the_cap_drags_as_the_cap_in_the_kernel_and_the_reference(a320):
+    """§25.473(e): a full-skid coefficient of 1 gives the drag of 0.8, in both solvers."""
+    d = load_design("passive")
+    capped, above = rolling(duration=0.1, tyre_friction=0.8), rolling(duration=0.1, tyre_friction=1.0)
+    k_capped = channels(simulate(a320, capped, d, output_rate=1000.0), "drag_force")
+    k_above = channels(simulate(a320, above, d, output_rate=1000.0), "drag_force")
+    assert np.abs(k_capped).max() > 0.5 * FRICTION_CAP * a320.sprung_mass * 9.81 / 3  # the tyres skid
+    np.testing.assert_array_equal(k_above, k_capped)
+    r_capped, r_above = reference_solution(a320, capped, d)[1]["drag"], reference_solution(a320, above, d)[1]["drag"]
+    np.testing.assert_allclose(r_above, r_capped, rtol=0, atol=1e-9 * np.abs(r_capped).max())
 
 
 @pytest.mark.parametrize("aircraft, design", [("a320", "passive"), ("a320-oleo", "oleo")])

@@ -200,12 +200,25 @@ def tyre_drag(mu_max, skid_scale, vertical, skid):
     ``μ = min(μ_max, 0.8)·tanh(v_s/v_μ)`` of the skid velocity ``v_s = V_x − ω·r`` [m/s] (the
     contact patch's speed over the runway, positive while the wheel turns slower than it rolls):
     the friction grows with the skid, in proportion at first (a slip stiffness ``μ_max·V_x/v_μ``
-    per unit slip ratio), and saturates at the full-skid coefficient ``μ_max``. The cap of 0.8 is
-    14 CFR §25.473(e)'s, which lets the coefficient depend on the skid velocity and the tyre
-    pressure; 0.8 is also the mean maximum friction coefficient NASA TR R-20 (Sawyer and Kolnick,
-    1959) measured on dry concrete and asphalt, with no effect of speed. ``v_μ`` [m/s] is the
-    skid velocity at which the friction reaches tanh(1) = 76 % of ``μ_max``; ``vertical`` the
+    per unit slip ratio), and saturates at the full-skid coefficient ``μ_max``. ``v_μ`` [m/s] is
+    the skid velocity at which the friction reaches tanh(1) = 76 % of ``μ_max``; ``vertical`` the
     tyre's vertical load ``V`` [N].
+
+    Notes
+    -----
+    The cap of 0.8 is 14 CFR §25.473(e)'s, which lets the coefficient depend on the skid velocity
+    and the tyre pressure but need not exceed 0.8. ``μ_max`` is the scenario's ``tyre_friction``,
+    an input, not derived from a source: it does not depend on the tyre pressure, and the skid
+    velocity enters only through the ``tanh`` rise, whose ``v_μ`` is an assumed scale, not a
+    measured one. No published dry-runway formula for the peak coefficient against inflation
+    pressure was at hand to cite equation by equation: NASA TN D-4406 (Horne, Yager and Taylor,
+    1968) discusses the effect of inflation pressure on dry-runway braking, and ESDU 23002 and
+    Transport Canada TP 14289E (Balkwill, ESDU, 2003) model dry-runway braking with the pressure
+    as an input, but none was read here; 14 CFR §25.109(c)(1) tabulates the maximum braking
+    coefficient against tyre pressure and ground speed for *wet* runways only. NASA TR R-20
+    (Sawyer and Kolnick, 1959) measured the maximum and full-skid coefficients of a C-123B's
+    tyres on dry and wet concrete and asphalt at 12 to 115 kt; its values were not checked here
+    and the default 0.8 is the regulation's ceiling, not a figure taken from it.
     """
     mu = min(mu_max, FRICTION_CAP) * math.tanh(skid / skid_scale)
     drag = mu * vertical

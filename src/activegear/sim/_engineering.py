@@ -34,7 +34,7 @@ from activegear.sim._rhs import lift_acceleration
 
 #: A hash of the sources this module's compiled code depends on (see ``_stamp``): numba's cache of
 #: this file is renewed only when this file changes. ``python -m activegear.sim._stamp --write``.
-SOURCES_STAMP = "c85510a7aea01aa0"
+SOURCES_STAMP = "ffcc2be82abc6da9"
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -49,7 +49,7 @@ from activegear.sim._columns import (
 
 #: A hash of the sources this module's compiled code depends on (see ``_stamp``): numba's cache of
 #: this file is renewed only when this file changes. ``python -m activegear.sim._stamp --write``.
-SOURCES_STAMP = "58a6b128426af33a"
+SOURCES_STAMP = "089f53d2d813df7e"
 
 NEWTON_MAXIT = 40
 #: Newton passes over all lanes; lanes still searching after them finish one by one.
