@@ -40,7 +40,7 @@ def test_kernel_matches_the_reference_on_the_side_loads(aircraft, design, crab, 
     resp = simulate(ac, sc, d, output_rate=1000.0)  # every sample of the reference's grid
     _, ref = reference_solution(ac, sc, d)
     for name, key in (("side_force", "side"), ("drag_force", "drag"), ("vertical_force", "ft"),
-                      ("wheel_speed", "wheel"), ("active_force", "f")):
+                      ("wheel_speed", "wheel"), ("active_force", "f"), ("lateral_deflection", "lateral")):
         k = channels(resp, name)
         scale = np.abs(ref[key]).max()
         assert np.abs(k.max(axis=1) - ref[key].max(axis=0)).max() <= PEAK_TOL * scale, name
@@ -65,9 +65,9 @@ def test_a_crabbed_landing_loads_every_gear_against_the_slip_and_rolls_the_aircr
 
 
 def test_the_side_force_is_the_cornering_law_at_the_crab_angle(a320):
-    """Early in a crabbed landing the slip angle is the crab angle, so the force across each wheel is
-    ``μ·V·tanh(C·ψ/μ)`` (within 1 % over the first 15 ms, while the roll and yaw rates are still small): the runway axes' side load
-    ``F − ψ·D`` plus ``ψ·D``."""
+    """Early in a crabbed landing the slip angle is the crab angle less the bending axle's sideways rate over the
+    forward speed, so the force across each wheel is ``μ·V·tanh(C·(ψ − ẏ/u)/μ)`` (within 1 % over the first 15 ms,
+    while the roll and yaw rates are still small): the runway axes' side load ``F − ψ·D`` plus ``ψ·D``."""
     psi = math.radians(0.5)
     resp = simulate(a320, crabbed(0.5, duration=0.05), load_design("passive"), sample_rate=10000.0,
                     output_rate=10000.0)
@@ -75,7 +75,8 @@ def test_the_side_force_is_the_cornering_law_at_the_crab_angle(a320):
     vertical = channels(resp, "vertical_force")[:, early]
     across = (channels(resp, "side_force") * OUTBOARD[:, None] + psi * channels(resp, "drag_force"))[:, early]
     stiffness = np.array(a320.cornering_stiffness.as_tuple())[:, None]
-    expected = 0.8 * vertical * np.tanh(stiffness * psi / 0.8)
+    rate = np.gradient(channels(resp, "lateral_deflection") * OUTBOARD[:, None], resp.t, axis=1)[:, early]
+    expected = 0.8 * vertical * np.tanh(stiffness * (psi - rate / 70.0) / 0.8)
     loaded = vertical > 0.1 * vertical.max()
     assert loaded.sum() > 300  # samples, over the three gears
     assert np.abs(across - expected)[loaded].max() <= 1e-2 * np.abs(expected).max()

@@ -389,11 +389,17 @@ ForeAftDamping = _gear_table("ForeAftDamping", "N·s/m", "nonnegative", "Fore-af
                              "axle [N·s/m].")
 ForeAftMass = _gear_table("ForeAftMass", "kg", "positive", "Effective mass of each gear moving fore-aft with its "
                           "axle [kg].")
+LateralStiffness = _gear_table("LateralStiffness", "N/m", "positive", "Lateral (sideways) bending stiffness of each "
+                               "gear at its axle [N/m].")
+LateralDamping = _gear_table("LateralDamping", "N·s/m", "nonnegative", "Lateral bending damping of each gear at its "
+                             "axle [N·s/m].")
+LateralMass = _gear_table("LateralMass", "kg", "positive", "Effective mass of each gear moving sideways with its "
+                          "axle [kg].")
 CorneringStiffness = _gear_table("CorneringStiffness", "1/rad", "positive", "Cornering stiffness of each gear's "
                                  "tyres per unit vertical load [1/rad]: the side force's slope in the slip angle.")
 #: the aircraft fields a forward speed needs, each a table of one value per gear
 ROLLING_FIELDS = ("wheels", "wheel_inertia", "rolling_radius", "fore_aft_stiffness", "fore_aft_damping",
-                  "fore_aft_mass", "cornering_stiffness")
+                  "fore_aft_mass", "lateral_stiffness", "lateral_damping", "lateral_mass", "cornering_stiffness")
 
 
 def _rolling(column: str) -> dict:
@@ -545,6 +551,14 @@ class Aircraft(_Checked):
     fore_aft_mass: ForeAftMass = _table(ForeAftMass, "Effective mass moving fore-aft with the axle, kg, with a "
                                         "forward speed.", default=ForeAftMass(), unit="kg",
                                         model=_rolling("fore_aft_mass"))
+    lateral_stiffness: LateralStiffness = _table(LateralStiffness, "Lateral (sideways) bending stiffness of the gear "
+                                                 "at its axle, N/m, with a forward speed.", default=LateralStiffness(),
+                                                 unit="N/m", model=_rolling("lateral_stiffness"))
+    lateral_damping: LateralDamping = _table(LateralDamping, "Lateral bending damping of the gear at its axle, N·s/m, "
+                                             "with a forward speed.", default=LateralDamping(), unit="N·s/m",
+                                             model=_rolling("lateral_damping"))
+    lateral_mass: LateralMass = _table(LateralMass, "Effective mass moving sideways with the axle, kg, with a forward "
+                                       "speed.", default=LateralMass(), unit="kg", model=_rolling("lateral_mass"))
     cornering_stiffness: CorneringStiffness = _table(CorneringStiffness, "Cornering stiffness of the tyres per unit "
                                                      "vertical load, 1/rad, with a forward speed.",
                                                      default=CorneringStiffness(), unit="1/rad",

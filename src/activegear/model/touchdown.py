@@ -247,8 +247,9 @@ class TouchdownModel:
         total_mass = mass[0] + mass[3:].sum()
         with np.errstate(over="ignore", invalid="ignore"):  # an absurd sink speed: the kernel flags it
             energy0 = 0.5 * (mass * y0[6:] ** 2).sum() - gravity * (mass[0] * y0[0] + mass[3:] @ y0[3:6])
-        if scenario.rolling:  # the drift, in the frame moving at the forward speed
-            energy0 += 0.5 * mass[0] * scenario.drift_speed ** 2
+        if scenario.rolling:  # the drift of the body and the axles' lateral masses, in the frame moving at the
+            # forward speed
+            energy0 += 0.5 * (mass[0] + sum(aircraft.lateral_mass.as_tuple())) * scenario.drift_speed ** 2
         return cls(
             aircraft=aircraft, scenario=scenario, B=B, mass=mass, loop=(B / mass) @ B.T, columns=columns,
             active=active, qc=qc, c1=c1, c2=c2, valve_limit=valve_limit,

@@ -91,7 +91,8 @@ def _build() -> dict[str, Channel]:
                                    ("drag_force", "N", K.C_DRAG, "Drag ground load (aft)"),
                                    ("wheel_speed", "rad/s", K.C_WHEEL, "Wheel speed"),
                                    ("fore_aft_deflection", "m", K.C_AFT, "Axle fore-aft deflection (aft)"),
-                                   ("side_force", "N", K.C_SIDE, "Side ground load (outboard)")):
+                                   ("side_force", "N", K.C_SIDE, "Side ground load (outboard)"),
+                                   ("lateral_deflection", "m", K.C_LAT, "Axle lateral deflection (outboard)")):
         for i, gear in enumerate(GEAR_NAMES):
             ch.append(Channel(f"{name}_{gear}", unit, row + i, label=f"{label}, {gear} gear", engineering=True))
     # the paper's tables: nose gear

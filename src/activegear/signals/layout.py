@@ -38,7 +38,8 @@ C_WHEEL = 65    # wheel speed of each gear [rad/s]
 C_AFT = 68      # fore-aft deflection of each axle, positive aft [m]
 C_WGROUND = 71  # work done on the tyres by the runway's motion relative to the aircraft so far (∫ Σ D·V dt)
 C_SIDE = 72     # side load at each tyre's contact, positive outboard [N] (forward speed, SPEC §8; 0 otherwise)
-N_CH = 75
+C_LAT = 75      # lateral deflection of each axle, positive outboard [m] (forward speed, SPEC §8; 0 otherwise)
+N_CH = 78
 N_CH_PASSIVE = C_F  # channels accumulated for a passive design
 N_CH_ACTIVE = C_FLOW  # channels accumulated for an active design
 

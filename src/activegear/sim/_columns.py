@@ -78,6 +78,9 @@ P_MU = kernel_column("tyre_friction")
 P_SKID_V = kernel_column("skid_velocity")
 P_ROLL_RES = kernel_column("rolling_resistance")
 P_BRAKE = kernel_column("brake_torque")   # 1: on each main gear
+P_LAT_K = kernel_column("lateral_stiffness")
+P_LAT_C = kernel_column("lateral_damping")
+P_LAT_M = kernel_column("lateral_mass")
 P_CORNER = kernel_column("cornering_stiffness")
 P_YAW_I = kernel_column("yaw_inertia")
 P_DRIFT = kernel_column("drift_speed")
@@ -148,7 +151,9 @@ Q_SURGE = 28   # the body's forward speed [m/s], from the touchdown's, decelerat
 Q_SWAY = 29    # its sideways speed over the runway, positive right [m/s]
 Q_YAW = 30     # its heading right of the runway's direction [rad]
 Q_YAW_RATE = 31
-N_Y_ROLLING = 32
+Q_LAT = 32     # 3: each axle's lateral deflection, positive right [m]
+Q_LAT_V = 35   # 3: and its rate [m/s]
+N_Y_ROLLING = 38
 
 # ---------------------------------------------------------------- kinematics workspace rows, filled by the kinematics
 KIN_RD = 0     # 3: strut travel
@@ -165,9 +170,8 @@ KIN_SKID = 21   # 3: skid velocity of the tyre's contact patch [m/s]
 KIN_SIDE = 24   # 3: side force across the wheel, positive right [N]
 KIN_SLIP = 27   # 3: the contact's velocity across the wheel, positive right [m/s]
 KIN_ROLL = 30   # 1: roll acceleration of the ground loads below the centre of gravity [rad/s²]
-KIN_SWAY = 31   # 1: sideways acceleration of the body [m/s²]
-KIN_YAW = 32    # 1: yaw acceleration [rad/s²]
-KIN_ROWS = 33
+KIN_YAW = 31    # 1: yaw acceleration [rad/s²]
+KIN_ROWS = 32
 
 #: Measure kinds of the early-stopping weights (n, N_KINDS, N_CH): ITAE, peak |x|, RMS, maximum.
 N_KINDS = 4

@@ -27,14 +27,14 @@ from activegear.sim._columns import (
     P_KSTOP, P_KT, P_MASS, P_OLEO, P_QC, P_RUNWAY, P_SEAT, P_STROKE, P_TOPOUT, P_TOPOUT_K, P_WK_A, P_WK_B, P_WK_C, P_WK_D, Q_ACT,
     Q_DISS, Q_HYD, Q_LIFT, X_AIRBORNE, X_BOTTOM, X_FMAX, X_PHASE, X_PREV_FS, X_PREV_RD, X_SMAX, X_TOUCHDOWN,
     X_TOUCHED, X_WORK, P_AFT_K, P_AFT_M, P_WHEEL_I, P_WHEELS, Q_AFT, Q_AFT_V, Q_GROUND, Q_OMEGA, P_FORWARD,
-    Q_SURGE, Q_SWAY, Q_YAW_RATE, P_YAW_I,
+    Q_SURGE, Q_SWAY, Q_YAW_RATE, P_YAW_I, P_LAT_K, P_LAT_M, Q_LAT, Q_LAT_V,
 )
 from activegear.sim._rhs import lift_acceleration
 
 
 #: A hash of the sources this module's compiled code depends on (see ``_stamp``): numba's cache of
 #: this file is renewed only when this file changes. ``python -m activegear.sim._stamp --write``.
-SOURCES_STAMP = "c85510a7aea01aa0"
+SOURCES_STAMP = "2b986307dd76614c"
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -124,7 +124,7 @@ def rolling_energy(P, Y, AUX, m):
     After :func:`engineering_channels`, in a landing with a forward speed (SPEC §8), in the frame
     that moves at the touchdown's forward speed ``V``: there the runway moves aft at ``V``, so the
     tyres' drag does the work ``∫ Σ D·V dt`` on the aircraft (``D`` aft along the runway), which the
-    body's surge ``u − V``, sway and yaw, the axles' ``u − V − ẋ``, the wheels, the bending, the skid
+    body's surge ``u − V``, sway and yaw, the axles' ``u − V − ẋ`` and ``v + ẏ``, the wheels, the bending, the skid
     and the side slip take up.
     """
     for j in range(m):
@@ -135,8 +135,10 @@ def rolling_energy(P, Y, AUX, m):
         for i in range(3):
             omega, xd = Y[(Q_OMEGA + i) * LANES + j], Y[(Q_AFT_V + i) * LANES + j]
             kinetic += (spring_energy(P[(P_WHEELS + i) * LANES + j] * P[(P_WHEEL_I + i) * LANES + j], omega)
-                        + spring_energy(P[(P_AFT_M + i) * LANES + j], surge - xd))
-            spring += spring_energy(P[(P_AFT_K + i) * LANES + j], Y[(Q_AFT + i) * LANES + j])
+                        + spring_energy(P[(P_AFT_M + i) * LANES + j], surge - xd)
+                        + spring_energy(P[(P_LAT_M + i) * LANES + j], Y[Q_SWAY * LANES + j] + Y[(Q_LAT_V + i) * LANES + j]))
+            spring += (spring_energy(P[(P_AFT_K + i) * LANES + j], Y[(Q_AFT + i) * LANES + j])
+                       + spring_energy(P[(P_LAT_K + i) * LANES + j], Y[(Q_LAT + i) * LANES + j]))
         ground = Y[Q_GROUND * LANES + j]
         AUX[C_EKIN * LANES + j] += kinetic
         AUX[C_ESPRING * LANES + j] += spring

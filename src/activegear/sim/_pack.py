@@ -214,7 +214,8 @@ def wheel_step_limit(model: TouchdownModel) -> np.ndarray:
     friction law is steepest: ``dD/dv_s = μ·V/v_μ``. Through the wheel (``r²/(wheels·I)``) and the
     axle's fore-aft mass (``1/m_x``) that slope is a rate ``μ·V/v_μ·(r²/(wheels·I) + 1/m_x)`` [1/s],
     to which the bending mode adds ``c_x/m_x + sqrt(k_x/m_x)`` and a brake ``T/(ω_b·wheels·I)``; the step keeps ``STEP_FACTOR``
-    over its sum. The vertical load ``V`` is bounded by the gear's static load plus what the tyre
+    over its sum. The lateral mode, decoupled from it, has its own: the cornering law's steepest slope
+    ``C·V/u`` at the forward speed ``u`` through ``1/m_y``, plus ``c_y/m_y + sqrt(k_y/m_y)``; the larger counts. The vertical load ``V`` is bounded by the gear's static load plus what the tyre
     alone would take arresting the gear's static share of the mass at the sink speed,
     ``v·sqrt(k_t·m)``: more than the gear sees, since the strut is softer than the tyre.
     """
@@ -228,7 +229,11 @@ def wheel_step_limit(model: TouchdownModel) -> np.ndarray:
     brake = np.array([0.0, 1.0, 1.0]) * model.brake_torque / BRAKE_SPEED  # the brakes' steepest, as a wheel stops
     rate = (slope * (model.rolling_radius ** 2 / rotary + 1.0 / model.fore_aft_mass) + brake / rotary
             + model.fore_aft_damping / model.fore_aft_mass + np.sqrt(model.fore_aft_stiffness / model.fore_aft_mass))
-    return np.full(n, STEP_FACTOR / rate.max())
+    # sideways, a mode of its own: the cornering law's steepest C·V/u through the lateral mass, and the bending's
+    cornering = model.cornering_stiffness * bound / model.scenario.forward_speed
+    lateral = (cornering / model.lateral_mass + model.lateral_damping / model.lateral_mass
+               + np.sqrt(model.lateral_stiffness / model.lateral_mass))
+    return np.full(n, STEP_FACTOR / np.maximum(rate, lateral).max())
 
 
 def _linearisation_valve(model: TouchdownModel) -> np.ndarray:

@@ -35,7 +35,7 @@ from activegear.model.laws import (
     hermite, linear_tyre_force, orifice_force, top_out_force, tyre_drag, tyre_force, wheel_torque, cornering_force,
 )
 from activegear.signals.layout import (
-    C_AFT, C_DRAG, C_F, C_FLOW, C_FS, C_FT, C_L, C_Q, C_QD, C_QDD, C_RA, C_RD, C_RV, C_WHEEL, C_SIDE,
+    C_AFT, C_DRAG, C_F, C_LAT, C_FLOW, C_FS, C_FT, C_L, C_Q, C_QD, C_QDD, C_RA, C_RD, C_RV, C_WHEEL, C_SIDE,
 )
 from activegear.sim._columns import (
     KIN_FP, KIN_FT, KIN_LIFT, KIN_PD, KIN_RD, KIN_ROWS, KIN_RV, KIN_U, LANES, N_PIN, N_Q, N_WK, P_B, P_C1, P_C2, P_CS,
@@ -44,12 +44,12 @@ from activegear.sim._columns import (
     P_OLEO, P_ORIFICE, P_PIN_A, P_PIN_D, P_PIN_K, P_PIN_X, P_QC, P_REBOUND, P_RUNWAY, P_STROKE, P_TOPOUT, P_TOPOUT_C, P_TOPOUT_K, Q_ACT, Q_DISS, Q_HYD,
     Q_LIFT, P_AFT_C, P_AFT_K, P_AFT_M, P_FORWARD, P_MU, P_ROLL_R, P_SKID_V, P_WHEEL_I, P_WHEELS, Q_AFT, Q_AFT_V,
     Q_GROUND, Q_OMEGA, P_BRAKE, P_ROLL_RES, P_ARM, Q_SURGE, KIN_PITCH, KIN_DRAG, KIN_SKID, P_CORNER, P_YAW_I, Q_SWAY,
-    Q_YAW, Q_YAW_RATE, KIN_SIDE, KIN_SLIP, KIN_ROLL, KIN_SWAY, KIN_YAW,
+    Q_YAW, Q_YAW_RATE, KIN_SIDE, KIN_SLIP, KIN_ROLL, KIN_YAW, P_LAT_C, P_LAT_K, P_LAT_M, Q_LAT, Q_LAT_V,
 )
 
 #: A hash of the sources this module's compiled code depends on (see ``_stamp``): numba's cache of
 #: this file is renewed only when this file changes. ``python -m activegear.sim._stamp --write``.
-SOURCES_STAMP = "58a6b128426af33a"
+SOURCES_STAMP = "84ced00f00c87340"
 
 NEWTON_MAXIT = 40
 #: Newton passes over all lanes; lanes still searching after them finish one by one.
@@ -475,14 +475,14 @@ def _ground_loads(P, Y, KIN, m, active):
 
     The contact of gear ``i`` (at ``x_i`` ahead of the centre of gravity, ``y_i`` to the right, the
     runway ``h`` below) moves over the runway at ``v_x = u − ẋ + h·θ̇ − y_i·ψ̇`` forward and
-    ``v_y = v + x_i·ψ̇ − h·φ̇`` sideways (the body's forward speed ``u`` less the axle's aft rate, its
-    sideways speed ``v``, yaw ``ψ``, pitch and roll rates); along the wheel, heading ``ψ``, that is
+    ``v_y = v + ẏ + x_i·ψ̇ − h·φ̇`` sideways (the body's forward speed ``u`` less the axle's aft rate, its
+    sideways speed ``v`` and the axle's lateral rate ``ẏ``, yaw ``ψ``, pitch and roll rates); along the wheel, heading ``ψ``, that is
     ``v_a = v_x + ψ·v_y`` and across it ``v_c = v_y − ψ·v_x``. The skid velocity ``v_a − ω·r`` gives the
     drag ``D`` (``laws.tyre_drag``) aft along the wheel, the slip angle ``atan(v_c/v_a)`` the side force
     ``F`` (``laws.cornering_force``) across it: on the aircraft ``F_x = −D − ψ·F`` forward and
     ``F_y = F − ψ·D`` to the right. The pitch acceleration ``h·Σ F_x/I_θ`` (nose down under drag), the roll
     ``−h·Σ F_y/I_φ`` are known before the loop and enter the active struts' derivative term; the
-    sway ``Σ F_y/M`` and the yaw ``Σ (x_i·F_y − y_i·F_x)/I_ψ`` are stored for :func:`_rolling`.
+    yaw ``Σ (x_i·F_y − y_i·F_x)/I_ψ`` is stored for :func:`_rolling`.
     """
     for j in range(m):
         mu, scale = P[P_MU * LANES + j], P[P_SKID_V * LANES + j]
@@ -496,7 +496,7 @@ def _ground_loads(P, Y, KIN, m, active):
         for i in range(3):
             x_i, y_i = -P[(P_B + 3 * i + 1) * LANES + j], P[(P_B + 3 * i + 2) * LANES + j]
             vx = u - Y[(Q_AFT_V + i) * LANES + j] + pitching - y_i * rate
-            vy = v + x_i * rate - rolling
+            vy = v + Y[(Q_LAT_V + i) * LANES + j] + x_i * rate - rolling
             along, across = vx + psi * vy, vy - psi * vx
             skid = along - Y[(Q_OMEGA + i) * LANES + j] * P[(P_ROLL_R + i) * LANES + j]
             vertical = KIN[(KIN_FT + i) * LANES + j]
@@ -514,7 +514,6 @@ def _ground_loads(P, Y, KIN, m, active):
         roll = -arm * fy_sum * P[(P_MINV + 2) * LANES + j]
         KIN[KIN_PITCH * LANES + j] = pitch
         KIN[KIN_ROLL * LANES + j] = roll
-        KIN[KIN_SWAY * LANES + j] = fy_sum * P[P_MINV * LANES + j]
         KIN[KIN_YAW * LANES + j] = yaw / P[P_YAW_I * LANES + j]
         if active:  # the strut's relative acceleration B[i, θ]·θ̈ + B[i, φ]·φ̈ in the derivative term
             for i in range(3):
@@ -531,7 +530,8 @@ def _rolling(P, Y, KIN, DY, AUX, m, energy, with_aux):
     rolling resistance's and the main gears' brake torque ``T`` (``laws.wheel_torque``); the axle's
     effective mass moves with the body's surge, ``m_x·(u̇ − ẍ) = k_x·x + c_x·ẋ + F_x`` against the
     gear's fore-aft bending ``x`` (positive aft), and the bending decelerates the body,
-    ``M·u̇ = −Σ (k_x·x + c_x·ẋ)``. With ``energy`` the skid's ``D·v_s``, the side slip's ``−F·v_c``, the
+    ``M·u̇ = −Σ (k_x·x + c_x·ẋ)``; sideways likewise, ``m_y·(v̇ + ÿ) = F_y − k_y·y − c_y·ẏ`` against
+    the lateral bending ``y`` (positive right) and ``M·v̇ = Σ (k_y·y + c_y·ẏ)``. With ``energy`` the skid's ``D·v_s``, the side slip's ``−F·v_c``, the
     bending damper's and the torque's power join the dissipated power, and ``−Σ F_x·V`` at the
     touchdown's forward speed ``V`` is the runway's work in the frame that moves at it.
     """
@@ -542,12 +542,16 @@ def _rolling(P, Y, KIN, DY, AUX, m, energy, with_aux):
         ground = 0.0
         dissipated = 0.0
         load = 0.0
+        sideways = 0.0
         for i in range(3):
             load += linear_strut_force(P[(P_AFT_K + i) * LANES + j], P[(P_AFT_C + i) * LANES + j],
                                        Y[(Q_AFT + i) * LANES + j], Y[(Q_AFT_V + i) * LANES + j])[0]
+            sideways += linear_strut_force(P[(P_LAT_K + i) * LANES + j], P[(P_LAT_C + i) * LANES + j],
+                                           Y[(Q_LAT + i) * LANES + j], Y[(Q_LAT_V + i) * LANES + j])[0]
         surge = -load * P[P_MINV * LANES + j]
+        sway = sideways * P[P_MINV * LANES + j]
         DY[Q_SURGE * LANES + j] = surge
-        DY[Q_SWAY * LANES + j] = KIN[KIN_SWAY * LANES + j]
+        DY[Q_SWAY * LANES + j] = sway
         DY[Q_YAW * LANES + j] = Y[Q_YAW_RATE * LANES + j]
         DY[Q_YAW_RATE * LANES + j] = KIN[KIN_YAW * LANES + j]
         DY[7 * LANES + j] += KIN[KIN_PITCH * LANES + j]
@@ -565,15 +569,21 @@ def _rolling(P, Y, KIN, DY, AUX, m, energy, with_aux):
                                                                          * P[(P_WHEEL_I + i) * LANES + j])
             DY[(Q_AFT + i) * LANES + j] = xd
             DY[(Q_AFT_V + i) * LANES + j] = (aft - bending) / P[(P_AFT_M + i) * LANES + j] + surge
+            w, wd = Y[(Q_LAT + i) * LANES + j], Y[(Q_LAT_V + i) * LANES + j]
+            lateral, lateral_power = linear_strut_force(P[(P_LAT_K + i) * LANES + j], P[(P_LAT_C + i) * LANES + j],
+                                                        w, wd)
+            DY[(Q_LAT + i) * LANES + j] = wd
+            DY[(Q_LAT_V + i) * LANES + j] = (side - psi * drag - lateral) / P[(P_LAT_M + i) * LANES + j] - sway
             ground += aft * speed
             dissipated += (drag * KIN[(KIN_SKID + i) * LANES + j] - side * KIN[(KIN_SLIP + i) * LANES + j]
-                           + bending_power + torque_power)
+                           + bending_power + lateral_power + torque_power)
             if with_aux:
                 AUX[(C_DRAG + i) * LANES + j] = aft
                 AUX[(C_WHEEL + i) * LANES + j] = omega
                 AUX[(C_AFT + i) * LANES + j] = x
                 # the runway axes' side load, outboard: to the left for the left gear
                 AUX[(C_SIDE + i) * LANES + j] = (side - psi * drag) * (-1.0 if i == 1 else 1.0)
+                AUX[(C_LAT + i) * LANES + j] = w * (-1.0 if i == 1 else 1.0)
         if energy:
             DY[Q_DISS * LANES + j] += dissipated
             DY[Q_GROUND * LANES + j] = ground

@@ -46,10 +46,12 @@ _FILTER = slice(12, 20)
 _DISS, _LIFT, _ACT = 20, 21, 22
 _HYD = slice(23, 26)
 #: with a forward speed (SPEC §8) fourteen more: wheel speeds (3), axle fore-aft deflections (3) and rates (3), ground
-#: work, the body's forward and sideways speeds, its heading and yaw rate
-N_ROLLING = 40
+#: work, the body's forward and sideways speeds, its heading and yaw rate; then the axles' lateral deflections (3)
+#: and rates (3)
+N_ROLLING = 46
 _OMEGA, _AFT, _AFT_V, _GROUND, _SURGE, _SWAY, _YAW, _YAW_RATE = (slice(26, 29), slice(29, 32), slice(32, 35), 35, 36,
                                                                 37, 38, 39)
+_LAT, _LAT_V = slice(40, 43), slice(43, 46)
 #: 14 CFR §25.473(e): the tyre-runway friction coefficient need not exceed 0.8
 _FRICTION_CAP = 0.8
 #: SPEC §7: an end stop's default stiffness is 100 times the strut's at full extension (an oleo strut's
@@ -142,6 +144,8 @@ class _Model:
         self.radius = np.array(ac.rolling_radius.as_tuple())
         self.k_aft, self.c_aft, self.m_aft = (np.array(getattr(ac, f).as_tuple()) for f in
                                               ("fore_aft_stiffness", "fore_aft_damping", "fore_aft_mass"))
+        self.k_lat, self.c_lat, self.m_lat = (np.array(getattr(ac, f).as_tuple()) for f in
+                                              ("lateral_stiffness", "lateral_damping", "lateral_mass"))
         self.arm = ac.cg_height  # the runway below the centre of gravity, where the drag acts
         self.corner = np.array(ac.cornering_stiffness.as_tuple())
         self.yaw_inertia = ac.yaw_inertia
@@ -167,7 +171,7 @@ class _Model:
             self.y0[_SURGE], self.y0[_SWAY], self.y0[_YAW] = self.speed, sc.drift_speed, math.radians(sc.crab_angle)
         self.energy0 = 0.5 * float(self.m @ y0[6:] ** 2) - self.g * float(self.m[0] * y0[0] + self.m[3:] @ y0[3:6])
         if self.rolling:  # the drift, in the frame moving at the forward speed
-            self.energy0 += 0.5 * self.m[0] * sc.drift_speed ** 2
+            self.energy0 += 0.5 * (self.m[0] + self.m_lat.sum()) * sc.drift_speed ** 2
         self.guess = np.zeros(6)
         self.eye = np.eye(6)
         self._switching = (None, None)
@@ -347,13 +351,13 @@ class _Model:
 
     def ground_loads(self, y, ft):
         """SPEC §8: each contact's velocity over the runway, forward ``u − ẋ + h·θ̇ − y_i·ψ̇`` and sideways
-        ``v + x_i·ψ̇ − h·φ̇``, resolved along the wheel (heading ψ) and across it; the drag ``μ(v_s)·V`` aft along
-        the wheel at the skid velocity ``v_s`` (along, less the rim speed), the side force
+        ``v + ẏ + x_i·ψ̇ − h·φ̇`` (``ẏ`` the axle's lateral bending rate), resolved along the wheel (heading ψ) and
+        across it; the drag ``μ(v_s)·V`` aft along the wheel at the skid velocity ``v_s`` (along, less the rim speed), the side force
         ``−μ·V·tanh(C·α/μ)`` across it at the slip angle ``α``. Returns the loads on the aircraft in runway axes
         (forward, right), the drag, the side force, the skid velocity and the velocity across the wheel."""
         psi = y[_YAW]
         vx = y[_SURGE] - y[_AFT_V] + self.arm * y[7] - self.y_gear * y[_YAW_RATE]
-        vy = y[_SWAY] + self.x_gear * y[_YAW_RATE] - self.arm * y[8]
+        vy = y[_SWAY] + y[_LAT_V] + self.x_gear * y[_YAW_RATE] - self.arm * y[8]
         along, across = vx + psi * vy, vy - psi * vx
         skid = along - y[_OMEGA] * self.radius
         drag = self.mu_max * np.tanh(skid / self.skid_scale) * ft
@@ -364,7 +368,8 @@ class _Model:
     def wheels(self, y, ft, rates, channels):
         """SPEC §8: the drag spins the wheel, ``wheels·I·ω̇ = D·r − T``, and bends the gear aft, its axle's effective
         mass moving with the body's surge, ``m_x·(u̇ − ẍ) = k_x·x + c_x·ẋ + F_x``; the bending decelerates the body,
-        ``M·u̇ = −Σ(k_x·x + c_x·ẋ)``; the sideways loads move it sideways, ``M·v̇ = Σ F_y``, and turn it,
+        ``M·u̇ = −Σ(k_x·x + c_x·ẋ)``; the sideways loads bend the gear sideways, ``m_y·(v̇ + ÿ) = F_y − k_y·y − c_y·ẏ``
+        (``y`` right), the lateral bending moves the body sideways, ``M·v̇ = Σ(k_y·y + c_y·ẏ)``, and the loads turn it,
         ``I_ψ·ψ̈ = Σ(x_i·F_y − y_i·F_x)``. (The loads' pitching and rolling moments are in the accelerations.)"""
         omega, x, xd = y[_OMEGA], y[_AFT], y[_AFT_V]
         fx, fy, drag, side, skid, across = self.ground_loads(y, ft)
@@ -372,11 +377,18 @@ class _Model:
         torque = self.resistance * ft * self.radius + self.brake * np.tanh(omega / 1.0)
         bending = self.k_aft * x + self.c_aft * xd
         surge = -bending.sum() / self.m[0]
+        w, wd = y[_LAT], y[_LAT_V]
+        sideways = self.k_lat * w + self.c_lat * wd
+        sway = sideways.sum() / self.m[0]
         rates.update(omega=(drag * self.radius - torque) / self.rotary, aft=xd,
                      aft_v=surge - (fx + bending) / self.m_aft, ground=-self.speed * fx.sum(), surge=surge,
-                     sway=fy.sum() / self.m[0], yaw_rate=float(self.x_gear @ fy - self.y_gear @ fx) / self.yaw_inertia)
-        rates["diss"] += float(drag @ skid - side @ across + self.c_aft @ xd ** 2 + torque @ omega)
-        channels.update(drag=-fx, side=fy * np.array([1.0, -1.0, 1.0]), wheel=omega, aft=x, ground_work=y[_GROUND])
+                     sway=sway, yaw_rate=float(self.x_gear @ fy - self.y_gear @ fx) / self.yaw_inertia,
+                     lat=wd, lat_v=(fy - sideways) / self.m_lat - sway)
+        rates["diss"] += float(drag @ skid - side @ across + self.c_aft @ xd ** 2 + self.c_lat @ wd ** 2
+                               + torque @ omega)
+        outboard = np.array([1.0, -1.0, 1.0])
+        channels.update(drag=-fx, side=fy * outboard, wheel=omega, aft=x, lateral=w * outboard,
+                        ground_work=y[_GROUND])
 
     def rhs(self, t, y):
         if self.rolling:  # the wheels' rates need the tyre forces of the channels
@@ -393,6 +405,7 @@ class _Model:
         if self.rolling:
             dy[_OMEGA], dy[_AFT], dy[_AFT_V], dy[_GROUND] = r["omega"], r["aft"], r["aft_v"], r["ground"]
             dy[_SURGE], dy[_SWAY], dy[_YAW], dy[_YAW_RATE] = r["surge"], r["sway"], y[_YAW_RATE], r["yaw_rate"]
+            dy[_LAT], dy[_LAT_V] = r["lat"], r["lat_v"]
         return dy
 
     def energies(self, y, channels):
@@ -416,8 +429,9 @@ class _Model:
             # in the frame moving at the touchdown's forward speed (where the runway does the work Σ D·V)
             surge = y[_SURGE] - self.speed
             kinetic += 0.5 * float(self.m[0] * (surge ** 2 + y[_SWAY] ** 2) + self.yaw_inertia * y[_YAW_RATE] ** 2
-                                   + self.rotary @ y[_OMEGA] ** 2 + self.m_aft @ (surge - y[_AFT_V]) ** 2)
-            spring += 0.5 * float(self.k_aft @ y[_AFT] ** 2)
+                                   + self.rotary @ y[_OMEGA] ** 2 + self.m_aft @ (surge - y[_AFT_V]) ** 2
+                                   + self.m_lat @ (y[_SWAY] + y[_LAT_V]) ** 2)
+            spring += 0.5 * float(self.k_lat @ y[_LAT] ** 2 + self.k_aft @ y[_AFT] ** 2)
         return dict(kinetic=kinetic, potential=potential, spring=spring, dissipated=y[_DISS], lift_work=y[_LIFT],
                     actuator_work=y[_ACT], hydraulic=y[_HYD].copy())
 
