@@ -44,3 +44,14 @@ def compare_to_reference(resp, index, ref, *, floor, rows=None):
                 if err > worst:
                     worst, where = err, (kind, key, j, g, e)
     return worst, where
+
+
+#: the gears in the order of the channels' ``_{gear}`` suffixes
+GEARS = ("nose", "left", "right")
+#: a side load's sign: outboard is to the left for the left gear
+OUTBOARD = np.array([1.0, -1.0, 1.0])
+
+
+def gear_channels(resp, name, index=0):
+    """Channel ``name_{gear}`` of design ``index`` for each gear, shape (3, n_samples)."""
+    return np.array([resp.channel(f"{name}_{g}")[index] for g in GEARS])

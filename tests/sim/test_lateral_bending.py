@@ -8,9 +8,8 @@ import pytest
 
 from activegear.config import load_aircraft, load_design, load_scenario
 from activegear.sim import simulate
+from tests.helpers import GEARS, gear_channels
 
-GEARS = ("nose", "left", "right")
-OUTBOARD = np.array([1.0, -1.0, 1.0])
 
 
 def landing(crab_angle=0.0, duration=0.3, **changes):
@@ -18,13 +17,6 @@ def landing(crab_angle=0.0, duration=0.3, **changes):
                                crab_angle=crab_angle, **changes)
 
 
-def channels(resp, name):
-    return np.array([resp.channel(f"{name}_{g}")[0] for g in GEARS])
-
-
-@pytest.fixture(scope="module")
-def a320():
-    return load_aircraft("a320")
 
 
 def test_a_level_landing_does_not_bend_the_gears_sideways_and_their_lateral_fields_change_nothing(a320):
@@ -32,15 +24,15 @@ def test_a_level_landing_does_not_bend_the_gears_sideways_and_their_lateral_fiel
     and mass leave every other channel as it was (within 1e-9)."""
     design = load_design("passive")
     resp = simulate(a320, landing(), design)
-    assert np.abs(channels(resp, "lateral_deflection")).max() == 0.0
-    assert np.abs(channels(resp, "side_force")).max() == 0.0
+    assert np.abs(gear_channels(resp, "lateral_deflection")).max() == 0.0
+    assert np.abs(gear_channels(resp, "side_force")).max() == 0.0
     other = dataclasses.replace(a320, lateral_mass=type(a320.lateral_mass)(nose=900.0, left=900.0, right=900.0),
                                 lateral_stiffness=type(a320.lateral_stiffness)(nose=1e6, left=2e6, right=2e6),
                                 lateral_damping=type(a320.lateral_damping)(nose=1e3, left=0.0, right=5e3))
     changed = simulate(other, landing(), design)
     for name in ("vertical_force", "drag_force", "wheel_speed", "fore_aft_deflection", "suspension_force",
                  "gear_displacement"):
-        a, b = channels(resp, name), channels(changed, name)
+        a, b = gear_channels(resp, name), gear_channels(changed, name)
         assert np.abs(a - b).max() <= 1e-9 * np.abs(a).max(), name
     for name in ("bounce_displacement", "pitch_displacement", "kinetic_energy"):
         a, b = resp.channel(name)[0], changed.channel(name)[0]
@@ -68,12 +60,12 @@ def test_the_lateral_mode_rings_at_its_closed_form_frequency(a320):
         assert crossings.size >= 3, g
         measured = (crossings.size - 1) / (crossings[-1] - crossings[0])
         assert measured == pytest.approx(expected, rel=2e-2), g
-    assert np.abs(channels(resp, "lateral_deflection")).max() > 1e-4  # the gears did bend
+    assert np.abs(gear_channels(resp, "lateral_deflection")).max() > 1e-4  # the gears did bend
 
 
 def test_a_crab_bends_the_gears_with_the_side_load_and_the_energy_balance_closes(a320):
     resp = simulate(a320, landing(crab_angle=5.0), load_design("passive"), output_rate=1000.0)
-    side, w = channels(resp, "side_force"), channels(resp, "lateral_deflection")
+    side, w = gear_channels(resp, "side_force"), gear_channels(resp, "lateral_deflection")
     k = np.array(a320.lateral_stiffness.as_tuple())[:, None]
     # the axle follows the side load: the same sign, near its quasi-static deflection once the load is built up
     loaded = np.abs(side) > 0.5 * np.abs(side).max(axis=1, keepdims=True)

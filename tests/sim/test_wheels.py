@@ -13,8 +13,8 @@ from activegear.errors import ConfigError
 from activegear.model.laws import BRAKE_SPEED, FRICTION_CAP, tyre_drag
 from activegear.sim import simulate
 from activegear.sim.reference import reference_solution
+from tests.helpers import GEARS, gear_channels
 
-GEARS = ("nose", "left", "right")
 #: the kernel against the reference on every new peak (issue 23: 0.5 %)
 PEAK_TOL = 5e-3
 
@@ -24,13 +24,6 @@ def rolling(forward_speed=70.0, duration=0.6, **changes):
                                forward_speed=forward_speed, **changes)
 
 
-def channels(resp, name):
-    return np.array([resp.channel(f"{name}_{g}")[0] for g in GEARS])
-
-
-@pytest.fixture(scope="module")
-def a320():
-    return load_aircraft("a320")
 
 
 @pytest.fixture(scope="module")
@@ -44,12 +37,12 @@ def test_without_friction_the_vertical_loads_are_those_of_the_landing_without_fo
     still = simulate(a320, rolling(0.0), design)
     rolling_free = simulate(a320, rolling(tyre_friction=0.0), design)
     for name in ("vertical_force", "suspension_force", "gear_displacement"):
-        a, b = channels(still, name), channels(rolling_free, name)
+        a, b = gear_channels(still, name), gear_channels(rolling_free, name)
         assert np.abs(a - b).max() <= 1e-9 * np.abs(a).max()
     a, b = still.channel("pitch_displacement")[0], rolling_free.channel("pitch_displacement")[0]
     assert np.abs(a - b).max() <= 1e-9 * np.abs(a).max()
-    assert np.abs(channels(rolling_free, "drag_force")).max() == 0.0
-    assert np.abs(channels(rolling_free, "wheel_speed")).max() == 0.0
+    assert np.abs(gear_channels(rolling_free, "drag_force")).max() == 0.0
+    assert np.abs(gear_channels(rolling_free, "wheel_speed")).max() == 0.0
 
 
 def test_the_wheels_angular_momentum_is_the_drag_impulse(a320, landing):
@@ -121,7 +114,7 @@ def test_kernel_matches_the_reference_on_every_new_peak(aircraft, design, change
     _, ref = reference_solution(ac, sc, d)
     for name, key in (("drag_force", "drag"), ("wheel_speed", "wheel"), ("fore_aft_deflection", "aft"),
                       ("vertical_force", "ft"), ("active_force", "f")):  # the drag's moment moves these
-        k = channels(resp, name)
+        k = gear_channels(resp, name)
         scale = np.abs(ref[key]).max(axis=0)
         assert np.abs(k.max(axis=1) - ref[key].max(axis=0)).max() <= PEAK_TOL * scale.max(), name
         assert np.abs(k.min(axis=1) - ref[key].min(axis=0)).max() <= PEAK_TOL * scale.max(), name
@@ -146,8 +139,8 @@ def test_a_friction_above_the_cap_drags_as_the_cap_in_the_kernel_and_the_referen
     """§25.473(e): a full-skid coefficient of 1 gives the drag of 0.8, in both solvers."""
     d = load_design("passive")
     capped, above = rolling(duration=0.1, tyre_friction=0.8), rolling(duration=0.1, tyre_friction=1.0)
-    k_capped = channels(simulate(a320, capped, d, output_rate=1000.0), "drag_force")
-    k_above = channels(simulate(a320, above, d, output_rate=1000.0), "drag_force")
+    k_capped = gear_channels(simulate(a320, capped, d, output_rate=1000.0), "drag_force")
+    k_above = gear_channels(simulate(a320, above, d, output_rate=1000.0), "drag_force")
     assert np.abs(k_capped).max() > 0.5 * FRICTION_CAP * a320.sprung_mass * 9.81 / 3  # the tyres skid
     np.testing.assert_array_equal(k_above, k_capped)
     r_capped, r_above = reference_solution(a320, capped, d)[1]["drag"], reference_solution(a320, above, d)[1]["drag"]
@@ -173,17 +166,17 @@ def test_the_bodys_surge_carries_the_drag_impulse(a320, landing):
     t, sc = landing.t, rolling()
     mass = a320.sprung_mass * sc.mass_factor
     m_x = np.array(a320.fore_aft_mass.as_tuple())
-    drag = channels(landing, "drag_force").sum(axis=0)
+    drag = gear_channels(landing, "drag_force").sum(axis=0)
     impulse = np.concatenate([[0.0], np.cumsum(0.5 * (drag[1:] + drag[:-1]) * np.diff(t))])
-    xd = np.gradient(channels(landing, "fore_aft_deflection"), t, axis=1)
+    xd = np.gradient(gear_channels(landing, "fore_aft_deflection"), t, axis=1)
     du = (m_x @ xd - impulse) / (mass + m_x.sum())
     surge = 0.5 * mass * du ** 2 + 0.5 * (m_x[:, None] * (du - xd) ** 2).sum(axis=0)
     body = (mass * landing.channel("bounce_velocity")[0] ** 2
             + a320.pitch_inertia * landing.channel("pitch_velocity")[0] ** 2
             + a320.roll_inertia * landing.channel("roll_velocity")[0] ** 2
-            + np.array(a320.unsprung_mass.as_tuple()) @ channels(landing, "gear_velocity") ** 2)
+            + np.array(a320.unsprung_mass.as_tuple()) @ gear_channels(landing, "gear_velocity") ** 2)
     rotary = np.array(a320.wheels.as_tuple()) * np.array(a320.wheel_inertia.as_tuple())
-    spin = rotary @ channels(landing, "wheel_speed") ** 2
+    spin = rotary @ gear_channels(landing, "wheel_speed") ** 2
     rest = landing.channel("kinetic_energy")[0] - 0.5 * (body + spin)
     assert du[-1] < -0.1  # the drag has slowed the aircraft
     assert np.abs(rest - surge).max() <= 1e-3 * surge.max()

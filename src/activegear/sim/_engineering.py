@@ -34,7 +34,7 @@ from activegear.sim._rhs import lift_acceleration
 
 #: A hash of the sources this module's compiled code depends on (see ``_stamp``): numba's cache of
 #: this file is renewed only when this file changes. ``python -m activegear.sim._stamp --write``.
-SOURCES_STAMP = "4b92d3a0f51bc0de"
+SOURCES_STAMP = "2f2be7ca31c17cb4"
 
 
 @njit(cache=True, inline="always", error_model="numpy")

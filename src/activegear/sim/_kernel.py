@@ -40,7 +40,7 @@ __all__ = ["LANES", "N_EXTRA", "N_PARAM", "N_PHI", "simulate_batch"]
 
 #: A hash of the sources this module's compiled code depends on (see ``_stamp``): numba's cache of
 #: this file is renewed only when this file changes. ``python -m activegear.sim._stamp --write``.
-SOURCES_STAMP = "5878425c3e2aadd6"
+SOURCES_STAMP = "445d72b0578e3922"
 
 BOUND_ANGLE = 1.0   # rad
 #: Samples between two checks of the partial cost against a row's bound.

@@ -182,8 +182,6 @@ def _pin_area(P, j, i, s):
     return hermite(s, P[x + lo], P[x + hi], P[a + lo], P[a + hi], P[d + lo], P[d + hi]) if inside else outside
 
 
-
-
 @njit(cache=True, inline="always", error_model="numpy")
 def _strut_force(P, j, i, rd, rv, oleo):
     """Force of strut ``i`` of lane ``j`` without its actuator, and the power it dissipates (physical model).
@@ -543,19 +541,7 @@ def _rolling(P, Y, KIN, DY, AUX, m, energy, with_aux):
         dissipated = 0.0
         load = 0.0
         sideways = 0.0
-        for i in range(3):
-            load += linear_strut_force(P[(P_AFT_K + i) * LANES + j], P[(P_AFT_C + i) * LANES + j],
-                                       Y[(Q_AFT + i) * LANES + j], Y[(Q_AFT_V + i) * LANES + j])[0]
-            sideways += linear_strut_force(P[(P_LAT_K + i) * LANES + j], P[(P_LAT_C + i) * LANES + j],
-                                           Y[(Q_LAT + i) * LANES + j], Y[(Q_LAT_V + i) * LANES + j])[0]
-        surge = -load * P[P_MINV * LANES + j]
-        sway = sideways * P[P_MINV * LANES + j]
-        DY[Q_SURGE * LANES + j] = surge
-        DY[Q_SWAY * LANES + j] = sway
-        DY[Q_YAW * LANES + j] = Y[Q_YAW_RATE * LANES + j]
-        DY[Q_YAW_RATE * LANES + j] = KIN[KIN_YAW * LANES + j]
-        DY[7 * LANES + j] += KIN[KIN_PITCH * LANES + j]
-        DY[8 * LANES + j] += KIN[KIN_ROLL * LANES + j]
+        # the axles' accelerations relative to the body, then the body's surge and sway that their bending gives
         for i in range(3):
             omega, x, xd = Y[(Q_OMEGA + i) * LANES + j], Y[(Q_AFT + i) * LANES + j], Y[(Q_AFT_V + i) * LANES + j]
             radius = P[(P_ROLL_R + i) * LANES + j]
@@ -565,15 +551,17 @@ def _rolling(P, Y, KIN, DY, AUX, m, energy, with_aux):
             torque, torque_power = wheel_torque(resistance, vertical, radius, brake if i > 0 else 0.0, omega)
             bending, bending_power = linear_strut_force(P[(P_AFT_K + i) * LANES + j], P[(P_AFT_C + i) * LANES + j],
                                                         x, xd)
-            DY[(Q_OMEGA + i) * LANES + j] = (drag * radius - torque) / (P[(P_WHEELS + i) * LANES + j]
-                                                                         * P[(P_WHEEL_I + i) * LANES + j])
-            DY[(Q_AFT + i) * LANES + j] = xd
-            DY[(Q_AFT_V + i) * LANES + j] = (aft - bending) / P[(P_AFT_M + i) * LANES + j] + surge
             w, wd = Y[(Q_LAT + i) * LANES + j], Y[(Q_LAT_V + i) * LANES + j]
             lateral, lateral_power = linear_strut_force(P[(P_LAT_K + i) * LANES + j], P[(P_LAT_C + i) * LANES + j],
                                                         w, wd)
+            load += bending
+            sideways += lateral
+            DY[(Q_OMEGA + i) * LANES + j] = (drag * radius - torque) / (P[(P_WHEELS + i) * LANES + j]
+                                                                         * P[(P_WHEEL_I + i) * LANES + j])
+            DY[(Q_AFT + i) * LANES + j] = xd
+            DY[(Q_AFT_V + i) * LANES + j] = (aft - bending) / P[(P_AFT_M + i) * LANES + j]
             DY[(Q_LAT + i) * LANES + j] = wd
-            DY[(Q_LAT_V + i) * LANES + j] = (side - psi * drag - lateral) / P[(P_LAT_M + i) * LANES + j] - sway
+            DY[(Q_LAT_V + i) * LANES + j] = (side - psi * drag - lateral) / P[(P_LAT_M + i) * LANES + j]
             ground += aft * speed
             dissipated += (drag * KIN[(KIN_SKID + i) * LANES + j] - side * KIN[(KIN_SLIP + i) * LANES + j]
                            + bending_power + lateral_power + torque_power)
@@ -584,6 +572,17 @@ def _rolling(P, Y, KIN, DY, AUX, m, energy, with_aux):
                 # the runway axes' side load, outboard: to the left for the left gear
                 AUX[(C_SIDE + i) * LANES + j] = (side - psi * drag) * (-1.0 if i == 1 else 1.0)
                 AUX[(C_LAT + i) * LANES + j] = w * (-1.0 if i == 1 else 1.0)
+        surge = -load * P[P_MINV * LANES + j]
+        sway = sideways * P[P_MINV * LANES + j]
+        DY[Q_SURGE * LANES + j] = surge
+        DY[Q_SWAY * LANES + j] = sway
+        DY[Q_YAW * LANES + j] = Y[Q_YAW_RATE * LANES + j]
+        DY[Q_YAW_RATE * LANES + j] = KIN[KIN_YAW * LANES + j]
+        DY[7 * LANES + j] += KIN[KIN_PITCH * LANES + j]
+        DY[8 * LANES + j] += KIN[KIN_ROLL * LANES + j]
+        for i in range(3):  # the axles move with the body
+            DY[(Q_AFT_V + i) * LANES + j] += surge
+            DY[(Q_LAT_V + i) * LANES + j] -= sway
         if energy:
             DY[Q_DISS * LANES + j] += dissipated
             DY[Q_GROUND * LANES + j] = ground
